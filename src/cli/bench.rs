@@ -1,0 +1,131 @@
+//! `mcint bench`: in-process throughput on this machine, in a few seconds.
+//!
+//! Criterion benches in `benches/` are the careful measurement; this is the quick one a user
+//! runs to see what their machine does.
+
+use super::CliResult;
+use mcint::experiment::pi::count_inside;
+use mcint::sampler::{Sampler, SamplerKind};
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// One measurement.
+#[derive(Debug, Serialize)]
+struct Row {
+    workload: String,
+    sampler: String,
+    dim: usize,
+    threads: usize,
+    ns_per_unit: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    rows: Vec<Row>,
+}
+
+/// Points per measured design.
+const N: u64 = 1 << 20;
+/// Repetitions; the fastest is reported.
+const REPS: usize = 3;
+
+/// The fastest of `REPS` runs of `f`, in seconds, after one warm-up run.
+fn best_of(mut f: impl FnMut()) -> f64 {
+    f();
+    (0..REPS)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The largest valid design size not above `N` for `kind` in `dim` dimensions.
+fn design_size(kind: SamplerKind, dim: usize) -> u64 {
+    if kind != SamplerKind::Stratified {
+        return N;
+    }
+    let m = (N as f64).powf(1.0 / dim as f64).floor() as u64;
+    m.pow(dim as u32)
+}
+
+pub fn run(args: Args, quiet: bool) -> CliResult {
+    let mut rows = Vec::new();
+    for dim in [2usize, 16] {
+        for kind in SamplerKind::ALL {
+            let n = design_size(kind, dim);
+            let sampler = kind.build(dim, n, 1)?;
+            let mut buf = vec![0.0; 256 * dim];
+            let secs = best_of(|| {
+                let mut start = 0;
+                while start < n {
+                    let m = 256.min(n - start) as usize;
+                    sampler.fill(start, &mut buf[..m * dim]);
+                    black_box(&buf);
+                    start += m as u64;
+                }
+            });
+            rows.push(Row {
+                workload: "points".into(),
+                sampler: kind.to_string(),
+                dim,
+                threads: 1,
+                ns_per_unit: secs * 1e9 / (n as f64 * dim as f64),
+            });
+            if !quiet && !args.json {
+                eprint!(".");
+            }
+        }
+    }
+    let all = rayon::current_num_threads();
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let n = 1u64 << 24;
+        let sampler = SamplerKind::Uniform.build(2, n, 1)?;
+        let secs = pool.install(|| {
+            best_of(|| {
+                black_box(count_inside(&sampler));
+            })
+        });
+        rows.push(Row {
+            workload: "pi".into(),
+            sampler: "uniform".into(),
+            dim: 2,
+            threads,
+            ns_per_unit: secs * 1e9 / n as f64,
+        });
+        if threads == all && all == 1 {
+            break;
+        }
+    }
+    if !quiet && !args.json {
+        eprintln!();
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&Report { rows })?);
+    } else {
+        println!(
+            "{:<8} {:<11} {:>4} {:>8} {:>12}",
+            "workload", "sampler", "dim", "threads", "ns/unit"
+        );
+        for r in &rows {
+            println!(
+                "{:<8} {:<11} {:>4} {:>8} {:>12.3}",
+                r.workload, r.sampler, r.dim, r.threads, r.ns_per_unit
+            );
+        }
+        println!("(points: ns per point per dimension; pi: ns per sample)");
+    }
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! Argument definitions and dispatch.
+
+mod bench;
+mod demo;
+mod pi;
+mod points;
+
+use clap::{Parser, Subcommand};
+use mcint::sampler::{SamplerKind, Scramble};
+use std::error::Error;
+use std::process::ExitCode;
+
+/// Errors of the CLI: one line each, printed as `error: …`.
+pub type CliResult = Result<(), Box<dyn Error>>;
+
+/// Monte Carlo sampling and integration.
+#[derive(Debug, Parser)]
+#[command(name = "mcint", version, about, propagate_version = true)]
+pub struct Cli {
+    /// Worker threads (default: RAYON_NUM_THREADS, else all cores).
+    #[arg(long, global = true, value_name = "T")]
+    threads: Option<usize>,
+    /// No progress output on stderr.
+    #[arg(long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Write a point set as CSV (one point per line) or JSON.
+    Points(points::Args),
+    /// Estimate π from the fraction of points of the unit square inside the quarter circle.
+    Pi(pi::Args),
+    /// The tour: every sampler on π, written under an output folder.
+    Demo(demo::Args),
+    /// Measure throughput on this machine in a few seconds.
+    Bench(bench::Args),
+}
+
+/// The sampler options shared by every subcommand that draws points.
+#[derive(Debug, clap::Args)]
+struct SamplerArgs {
+    /// Sampler: uniform, stratified, lhs, sobol or halton.
+    #[arg(long, default_value = "sobol", value_name = "NAME")]
+    sampler: SamplerKind,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    seed: u64,
+    /// Randomization of sobol/halton: none, owen (sobol, default) or permute (halton, default).
+    #[arg(long, value_name = "NAME")]
+    scramble: Option<Scramble>,
+}
+
+impl SamplerArgs {
+    fn build(&self, dim: usize, n: u64) -> Result<mcint::sampler::AnySampler, Box<dyn Error>> {
+        let scramble = self.scramble.or(self.sampler.default_scramble());
+        Ok(self.sampler.build_scrambled(dim, n, self.seed, scramble)?)
+    }
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> CliResult {
+    if let Some(t) = cli.threads {
+        if t == 0 {
+            return Err("--threads must be at least 1 (or leave it out to use every core)".into());
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()?;
+    }
+    match cli.command {
+        Command::Points(a) => points::run(a),
+        Command::Pi(a) => pi::run(a),
+        Command::Demo(a) => demo::run(a, cli.quiet),
+        Command::Bench(a) => bench::run(a, cli.quiet),
+    }
+}
+
+/// Prints a clap error: help and version as clap renders them, anything else on one line.
+pub fn report_parse_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        _ => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            // clap puts the list of valid values for an enum on a later line; keep it.
+            let valid = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("[possible values: "))
+                .map(|v| format!("; possible values: {}", v.trim_end_matches(']')))
+                .unwrap_or_default();
+            eprintln!("error: {first}{valid} (see mcint --help)");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Seconds since `start`.
+fn seconds(start: std::time::Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}

@@ -1,0 +1,72 @@
+//! `mcint points`: stream a point set to stdout.
+
+use super::{CliResult, SamplerArgs};
+use mcint::sampler::Sampler;
+use std::io::{self, BufWriter, Write};
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum Format {
+    Csv,
+    Json,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Dimension of the points.
+    #[arg(long, value_name = "D")]
+    dim: usize,
+    /// Number of points.
+    #[arg(long, value_name = "N")]
+    samples: u64,
+    #[command(flatten)]
+    sampler: SamplerArgs,
+    /// csv: one point per line, comma-separated; json: an array of arrays.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: Format,
+}
+
+/// Points per buffer fill: memory stays constant in N.
+const BLOCK: u64 = 1024;
+
+pub fn run(args: Args) -> CliResult {
+    let sampler = args.sampler.build(args.dim, args.samples)?;
+    let out = io::stdout().lock();
+    match write_points(&sampler, args.format, out) {
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}
+
+/// Writes every point, each coordinate in Rust's shortest round-trip decimal form.
+fn write_points(sampler: &impl Sampler, format: Format, out: impl Write) -> io::Result<()> {
+    let mut w = BufWriter::with_capacity(1 << 16, out);
+    let (d, n) = (sampler.dim(), sampler.num_points());
+    let mut buf = vec![0.0; d * BLOCK as usize];
+    let (open, sep, close, row_open, row_close) = match format {
+        Format::Csv => ("", "", "", "", "\n"),
+        Format::Json => ("[", ",\n", "]\n", "[", "]"),
+    };
+    w.write_all(open.as_bytes())?;
+    let mut start = 0;
+    while start < n {
+        let m = BLOCK.min(n - start);
+        let pts = &mut buf[..d * m as usize];
+        sampler.fill(start, pts);
+        for (k, p) in pts.chunks_exact(d).enumerate() {
+            if start + k as u64 > 0 {
+                w.write_all(sep.as_bytes())?;
+            }
+            w.write_all(row_open.as_bytes())?;
+            for (j, x) in p.iter().enumerate() {
+                if j > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "{x:?}")?;
+            }
+            w.write_all(row_close.as_bytes())?;
+        }
+        start += m;
+    }
+    w.write_all(close.as_bytes())?;
+    w.flush()
+}

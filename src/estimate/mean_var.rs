@@ -1,0 +1,179 @@
+//! Welford's running mean and variance with Chan's merge, and the estimate it yields.
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
+
+/// Running count, mean and sum of squared deviations of a stream of values.
+///
+/// `push` is Welford's update (Welford 1962) and `merge` the pairwise combination of Chan,
+/// Golub and LeVeque (1979):
+///
+/// ```text
+/// δ = x̄_B − x̄_A,   n = n_A + n_B,
+/// x̄ = x̄_A + δ n_B/n,   M₂ = M₂_A + M₂_B + δ² n_A n_B / n.
+/// ```
+///
+/// Both work with deviations from the running mean, so data with a large offset (mean 10⁹,
+/// spread 1) keep their full precision, unlike the textbook `Σx² − (Σx)²/n`. Merging is exact
+/// up to rounding and, done in a fixed order, bit-reproducible; the state serializes with serde
+/// so partial results of separate runs can be merged later.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::MeanVar;
+///
+/// let mut a: MeanVar = [2.0, 4.0, 4.0, 4.0].into_iter().collect();
+/// let b: MeanVar = [5.0, 5.0, 7.0, 9.0].into_iter().collect();
+/// a.merge(&b);
+/// assert_eq!(a.mean(), Some(5.0));
+/// assert_eq!(a.variance(), Some(32.0 / 7.0));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeanVar {
+    count: u64,
+    mean: f64,
+    m2: f64,
+}
+
+impl MeanVar {
+    /// An empty accumulator.
+    pub const fn new() -> Self {
+        MeanVar {
+            count: 0,
+            mean: 0.0,
+            m2: 0.0,
+        }
+    }
+
+    /// An accumulator holding `count` values of mean `mean` and sum of squared deviations `m2`.
+    pub fn from_moments(count: u64, mean: f64, m2: f64) -> Self {
+        if count == 0 {
+            return MeanVar::new();
+        }
+        MeanVar { count, mean, m2 }
+    }
+
+    /// Adds one value.
+    #[inline]
+    pub fn push(&mut self, x: f64) {
+        self.count += 1;
+        let delta = x - self.mean;
+        self.mean += delta / self.count as f64;
+        self.m2 += delta * (x - self.mean);
+    }
+
+    /// Adds every value of `other`, as if they had been pushed here.
+    pub fn merge(&mut self, other: &MeanVar) {
+        if other.count == 0 {
+            return;
+        }
+        if self.count == 0 {
+            *self = *other;
+            return;
+        }
+        let (na, nb) = (self.count as f64, other.count as f64);
+        let n = na + nb;
+        let delta = other.mean - self.mean;
+        self.mean += delta * (nb / n);
+        self.m2 += other.m2 + delta * delta * (na * nb / n);
+        self.count += other.count;
+    }
+
+    /// `self` merged with `other`, for folds and rayon reductions.
+    #[must_use]
+    pub fn merged(mut self, other: MeanVar) -> MeanVar {
+        self.merge(&other);
+        self
+    }
+
+    /// The number of values.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// The sample mean `x̄`, `None` when empty.
+    pub fn mean(&self) -> Option<f64> {
+        (self.count > 0).then_some(self.mean)
+    }
+
+    /// The sum of squared deviations from the mean, `M₂ = Σ (xᵢ − x̄)²`.
+    pub fn m2(&self) -> f64 {
+        self.m2
+    }
+
+    /// The unbiased sample variance `s² = M₂/(n − 1)`, `None` for fewer than two values.
+    pub fn variance(&self) -> Option<f64> {
+        (self.count > 1).then(|| self.m2 / (self.count - 1) as f64)
+    }
+
+    /// The standard error of the mean `s/√n`, `None` for fewer than two values.
+    pub fn std_error(&self) -> Option<f64> {
+        self.variance().map(|v| (v / self.count as f64).sqrt())
+    }
+
+    /// The estimate of the mean with its standard error and `n − 1` degrees of freedom, `None`
+    /// for fewer than two values.
+    pub fn estimate(&self) -> Option<Estimate> {
+        Some(Estimate {
+            mean: self.mean()?,
+            std_error: self.std_error()?,
+            count: self.count,
+            dof: self.count - 1,
+        })
+    }
+}
+
+impl FromIterator<f64> for MeanVar {
+    fn from_iter<I: IntoIterator<Item = f64>>(iter: I) -> Self {
+        let mut acc = MeanVar::new();
+        for x in iter {
+            acc.push(x);
+        }
+        acc
+    }
+}
+
+/// A point estimate with its standard error.
+///
+/// The confidence interval at level `1 − α` is `mean ± q · std_error`, with `q` the `1 − α/2`
+/// quantile of Student's t with `dof` degrees of freedom — the exact interval for a mean of
+/// normal data, and the right small-sample correction for means of a few replicates — or of the
+/// standard normal once `dof > 1000`, where the two differ by under 0.2 %.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// The estimate.
+    pub mean: f64,
+    /// Its standard error.
+    pub std_error: f64,
+    /// The number of samples behind it.
+    pub count: u64,
+    /// Degrees of freedom of the error estimate (`count − 1` for iid samples, `R − 1` for `R`
+    /// replicates).
+    pub dof: u64,
+}
+
+impl Estimate {
+    /// The standard error relative to the estimate, `std_error / |mean|` (infinite at 0).
+    pub fn relative_error(&self) -> f64 {
+        self.std_error / self.mean.abs()
+    }
+
+    /// The two-sided critical value `q` for confidence `level` in `(0, 1)`.
+    pub fn critical_value(&self, level: f64) -> f64 {
+        debug_assert!(level > 0.0 && level < 1.0);
+        let p = 0.5 + level / 2.0;
+        if self.dof > 1000 || self.dof == 0 {
+            Normal::standard().inverse_cdf(p)
+        } else {
+            StudentsT::new(0.0, 1.0, self.dof as f64)
+                .expect("dof ≥ 1 is a valid Student-t")
+                .inverse_cdf(p)
+        }
+    }
+
+    /// The confidence interval `(low, high)` at `level` (e.g. 0.95).
+    pub fn interval(&self, level: f64) -> (f64, f64) {
+        let h = self.critical_value(level) * self.std_error;
+        (self.mean - h, self.mean + h)
+    }
+}

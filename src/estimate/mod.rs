@@ -1,0 +1,5 @@
+//! Statistics of Monte Carlo estimates: running moments and confidence intervals.
+
+mod mean_var;
+
+pub use mean_var::{Estimate, MeanVar};

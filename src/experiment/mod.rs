@@ -1,0 +1,3 @@
+//! The problems the toolkit is demonstrated on.
+
+pub mod pi;

@@ -1,0 +1,155 @@
+//! Errors of sampler construction and of parsing sampler names.
+
+use super::{SamplerKind, Scramble};
+use std::fmt;
+
+/// Why a sampler could not be built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SamplerError {
+    /// `n = 0`: a design needs at least one point.
+    ZeroSamples,
+    /// `d = 0`: points need at least one coordinate.
+    ZeroDimension,
+    /// The dimension is above what the sampler supports.
+    DimensionTooLarge {
+        /// The sampler asked for.
+        sampler: SamplerKind,
+        /// The dimension asked for.
+        dim: usize,
+        /// The largest supported dimension.
+        max: usize,
+    },
+    /// More points than the sampler can produce distinct (a sequence's period, or the 32-bit
+    /// index range of a permutation).
+    TooManySamples {
+        /// The sampler asked for.
+        sampler: SamplerKind,
+        /// The number of points asked for.
+        samples: u64,
+        /// The largest supported number of points.
+        max: u64,
+    },
+    /// A jittered grid needs `n = m^d` points; `n` is not a `d`-th power.
+    NotAGridCount {
+        /// The number of points asked for.
+        samples: u64,
+        /// The dimension.
+        dim: usize,
+        /// The nearest valid count below `samples`, if any.
+        below: Option<u64>,
+        /// The nearest valid count above `samples`, if it fits in `u64`.
+        above: Option<u64>,
+    },
+    /// The scramble does not apply to this sampler.
+    ScrambleUnsupported {
+        /// The sampler asked for.
+        sampler: SamplerKind,
+        /// The scramble asked for.
+        scramble: Scramble,
+    },
+    /// A low-discrepancy sequence was built without saying whether to scramble it.
+    ScrambleRequired {
+        /// The sampler asked for.
+        sampler: SamplerKind,
+    },
+}
+
+impl fmt::Display for SamplerError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SamplerError::ZeroSamples => f.write_str("the number of samples must be at least 1"),
+            SamplerError::ZeroDimension => f.write_str("the dimension must be at least 1"),
+            SamplerError::DimensionTooLarge { sampler, dim, max } => write!(
+                f,
+                "dimension {dim} is above the {sampler} sampler's maximum of {max}"
+            ),
+            SamplerError::TooManySamples {
+                sampler,
+                samples,
+                max,
+            } => write!(
+                f,
+                "{samples} samples is beyond the {sampler} sampler's limit of {max}"
+            ),
+            SamplerError::NotAGridCount {
+                samples,
+                dim,
+                below,
+                above,
+            } => {
+                write!(
+                    f,
+                    "the stratified sampler needs m^{dim} samples (one per grid cell), {samples} is not"
+                )?;
+                let near: Vec<String> = [below, above]
+                    .into_iter()
+                    .flatten()
+                    .map(u64::to_string)
+                    .collect();
+                if !near.is_empty() {
+                    write!(f, "; the nearest valid counts are {}", near.join(" and "))?;
+                }
+                Ok(())
+            }
+            SamplerError::ScrambleUnsupported { sampler, scramble } => {
+                let valid: Vec<&str> = match sampler.default_scramble() {
+                    None => Vec::new(),
+                    Some(Scramble::Owen) => vec!["none", "owen"],
+                    Some(_) => vec!["none", "permute"],
+                };
+                if valid.is_empty() {
+                    write!(
+                        f,
+                        "the {sampler} sampler is random by construction and takes no scramble (got '{scramble}'); scrambles apply to sobol and halton"
+                    )
+                } else {
+                    write!(
+                        f,
+                        "the {sampler} sampler does not support scramble '{scramble}'; use one of {}",
+                        valid.join(", ")
+                    )
+                }
+            }
+            SamplerError::ScrambleRequired { sampler } => write!(
+                f,
+                "the {sampler} sampler needs a scramble (none, or its default {})",
+                sampler.default_scramble().map_or("none", Scramble::name)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SamplerError {}
+
+/// An unknown name where a sampler or scramble name was expected.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseSamplerError {
+    what: &'static str,
+    got: String,
+    known: Vec<&'static str>,
+}
+
+impl ParseSamplerError {
+    pub(crate) fn new(what: &'static str, got: &str, known: &[&'static str]) -> Self {
+        ParseSamplerError {
+            what,
+            got: got.to_owned(),
+            known: known.to_vec(),
+        }
+    }
+}
+
+impl fmt::Display for ParseSamplerError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown {} '{}'; expected one of {}",
+            self.what,
+            self.got,
+            self.known.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for ParseSamplerError {}

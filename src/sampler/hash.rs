@@ -1,0 +1,150 @@
+//! Stateless integer hashes: the randomness behind every sampler.
+//!
+//! Each sampler draws its random numbers as pure functions of `(seed, index, dimension)`, so any
+//! point can be computed on any thread in any order. The functions here are the building blocks.
+
+/// Increment of the wyrand counter (Wang Yi's `wyrand`), an odd 64-bit constant.
+const WY_INCREMENT: u64 = 0xa076_1d64_78bd_642f;
+/// Second wyrand constant, mixed into the multiplication.
+const WY_MIX: u64 = 0xe703_7ed1_a0b4_28db;
+
+/// `2^-53`: maps the top 53 bits of a `u64` onto `[0, 1)` with full `f64` precision.
+const INV_2_53: f64 = 1.0 / (1u64 << 53) as f64;
+
+/// The wyrand output function at counter value `counter` of the stream keyed by `key`.
+///
+/// wyrand is the counter-based generator `s_k = key + k·γ`, `x_k = mum(s_k, s_k ⊕ c)`, where `mum`
+/// folds the 128-bit product of its arguments to 64 bits. Jumping to any `k` costs one multiply,
+/// and independent counters have no dependency chain, so loops over `k` pipeline and vectorize.
+#[inline(always)]
+pub(crate) fn wyrand(key: u64, counter: u64) -> u64 {
+    let s = key.wrapping_add(counter.wrapping_mul(WY_INCREMENT));
+    let r = u128::from(s) * u128::from(s ^ WY_MIX);
+    (r as u64) ^ ((r >> 64) as u64)
+}
+
+/// The top 53 bits of `bits` as a double in `[0, 1)`.
+#[inline(always)]
+pub(crate) fn unit_f64(bits: u64) -> f64 {
+    // Through i64: a signed conversion is one instruction on x86-64, an unsigned one is not.
+    ((bits >> 11) as i64) as f64 * INV_2_53
+}
+
+/// SplitMix64's finalizer (Steele, Lea and Flood 2014): a bijective 64-bit mixer used to derive
+/// independent keys from a user seed and a purpose tag.
+#[inline]
+pub(crate) fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A key for stream `stream` of seed `seed`: distinct streams of one seed, and the same stream of
+/// distinct seeds, get unrelated keys.
+#[inline]
+pub(crate) fn stream_key(seed: u64, stream: u64) -> u64 {
+    mix64(mix64(seed ^ 0x6a09_e667_f3bc_c909).wrapping_add(stream.wrapping_mul(WY_INCREMENT)))
+}
+
+/// Element `i` of a pseudo-random permutation of `0..len`, chosen by `key` (Kensler 2013,
+/// "Correlated Multi-Jittered Sampling", Listing 3).
+///
+/// A bijective hash on the smallest power of two ≥ `len`, iterated until it lands below `len`
+/// (cycle walking), so the result is a bijection of `0..len` with no stored table. On average
+/// fewer than two rounds are needed.
+///
+/// Requires `1 ≤ len ≤ 2^32` and `i < len`.
+#[inline]
+pub(crate) fn permute(mut i: u32, len: u64, key: u32) -> u32 {
+    debug_assert!((1..=1 << 32).contains(&len) && u64::from(i) < len);
+    // All ones below the highest bit of len - 1: the bijection acts on 0..=w.
+    let w = if len <= 1 {
+        0
+    } else {
+        (u64::MAX >> (len - 1).leading_zeros()) as u32
+    };
+    let p = key;
+    loop {
+        i ^= p;
+        i = i.wrapping_mul(0xe170_893d);
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i = i.wrapping_mul(0x0929_eb3f);
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i = i.wrapping_mul(1 | p >> 27);
+        i = i.wrapping_mul(0x6935_fa69);
+        i ^= (i & w) >> 11;
+        i = i.wrapping_mul(0x74dc_b303);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0x9e50_1cc3);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0xc860_a3df);
+        i &= w;
+        i ^= i >> 5;
+        if u64::from(i) < len {
+            return ((u64::from(i) + u64::from(p)) % len) as u32;
+        }
+    }
+}
+
+/// A hash-based nested uniform (Owen) scramble in base 2 of a bit-reversed 32-bit value
+/// (Burley 2020, "Practical Hash-based Owen Scrambling", with the improved constants of
+/// `sobol_burley` 0.5).
+///
+/// Every step — adding the key, and `x ^= x·c` for even `c` — changes bit `k` only as a function
+/// of bits below `k`. In the bit-reversed domain these are the *more significant* digits of the
+/// original value, which is exactly the structure of an Owen scramble: each binary digit is
+/// flipped depending on the digits before it. That keeps (t, m, s)-net properties intact.
+#[inline(always)]
+pub(crate) fn owen_scramble_reversed(mut x: u32, key: u32) -> u32 {
+    x = x.wrapping_add(key);
+    x ^= x.wrapping_mul(0x6c50_b47c);
+    x ^= x.wrapping_mul(0xb82f_1e52);
+    x ^= x.wrapping_mul(0xc7af_e638);
+    x ^= x.wrapping_mul(0x8d22_f6e6);
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn permute_is_a_bijection_for_many_lengths() {
+        for len in [1u64, 2, 3, 5, 16, 17, 100, 1000, 4097] {
+            for key in [0u32, 1, 0xdead_beef] {
+                let mut seen = vec![false; len as usize];
+                for i in 0..len as u32 {
+                    let j = permute(i, len, key) as usize;
+                    assert!(!seen[j], "len {len} key {key}: {j} hit twice");
+                    seen[j] = true;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn owen_scramble_keeps_the_prefix_structure() {
+        // Values that agree in their top k bits (low k bits once reversed) must still agree in
+        // their top k bits after scrambling.
+        for key in [0u32, 7, 0x1234_5678] {
+            for k in 1..=8 {
+                let mask = (1u32 << k) - 1;
+                let a = 0x0000_00a5u32;
+                let b = a | 0xffff_ff00;
+                assert_eq!(
+                    owen_scramble_reversed(a, key) & mask,
+                    owen_scramble_reversed(b, key) & mask
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn unit_f64_stays_below_one() {
+        assert_eq!(unit_f64(0), 0.0);
+        assert!(unit_f64(u64::MAX) < 1.0);
+    }
+}

@@ -1,0 +1,338 @@
+//! Point sets in the unit cube `[0, 1)^d`.
+//!
+//! A [`Sampler`] is a design of `n` points in `d` dimensions in which point `i` is a pure
+//! function of `(seed, n, i)`: there is no shared mutable state, so points can be produced in any
+//! order, on any thread, and a parallel loop over indices gives bit-identical results for any
+//! thread count. Two access paths exist:
+//!
+//! * [`Sampler::point`] — random access to one point;
+//! * [`Sampler::fill`] — a block of consecutive points written into the caller's buffer, the fast
+//!   path (Sobol steps by Gray code, Halton increments its digits instead of dividing).
+//!
+//! | name | type | design | error of `(1/n) Σ f(xᵢ)` for smooth `f` |
+//! |---|---|---|---|
+//! | `uniform` | [`Uniform`] | iid points | `O(n^-1/2)` |
+//! | `stratified` | [`Stratified`] | one jittered point per cell of an `m^d` grid | `O(n^-1/2-1/d)` |
+//! | `lhs` | [`LatinHypercube`] | one point per interval `[k/n, (k+1)/n)` in every dimension | `O(n^-1/2)`, additive part removed |
+//! | `sobol` | [`Sobol`] | Joe–Kuo Sobol sequence, Owen-scrambled by default | `O(n^-3/2+ε)` scrambled |
+//! | `halton` | [`Halton`] | radical inverses in the first primes, digit-permuted by default | `O(n^-1 (log n)^d)` |
+//!
+//! # Example
+//!
+//! ```
+//! use mcint::sampler::{Sampler, SamplerKind};
+//!
+//! let sobol = SamplerKind::Sobol.build(2, 1024, 7).unwrap();
+//! let mut points = vec![0.0; 1024 * 2];
+//! sobol.fill(0, &mut points);
+//! // A (0, 2)-sequence: every column [k/1024, (k+1)/1024) holds exactly one point.
+//! let mut hits = vec![0; 1024];
+//! for p in points.chunks_exact(2) {
+//!     hits[(p[0] * 1024.0) as usize] += 1;
+//! }
+//! assert!(hits.iter().all(|&h| h == 1));
+//! ```
+
+mod error;
+mod halton;
+pub(crate) mod hash;
+mod lhs;
+mod sobol;
+mod stratified;
+mod uniform;
+
+pub use error::{ParseSamplerError, SamplerError};
+pub use halton::Halton;
+pub use lhs::LatinHypercube;
+pub use sobol::Sobol;
+pub use stratified::Stratified;
+pub use uniform::Uniform;
+
+use std::fmt;
+use std::str::FromStr;
+
+/// The largest double below 1, `1 - 2^-53`: samplers clamp to it so that rounding never yields 1.
+pub const ONE_MINUS_EPSILON: f64 = 1.0 - f64::EPSILON / 2.0;
+
+/// A design of `num_points()` points in `[0, 1)^dim()`, random access by index.
+///
+/// Implementations are immutable after construction: every method takes `&self`, and point `i`
+/// depends only on the construction parameters and `i`.
+pub trait Sampler: Send + Sync + fmt::Debug {
+    /// The dimension `d` of every point.
+    fn dim(&self) -> usize;
+
+    /// The number of points `n` of the design. Indices run over `0..n`.
+    fn num_points(&self) -> u64;
+
+    /// Writes point `index` (`< num_points()`) into `out` (`out.len() == dim()`).
+    ///
+    /// Indices at or beyond `num_points()` are a logic error: the design promises nothing for them
+    /// (debug builds assert).
+    fn point(&self, index: u64, out: &mut [f64]);
+
+    /// Writes the consecutive points `start, start + 1, …` into `out`, row-major: point
+    /// `start + k` occupies `out[k·d .. (k+1)·d]`. `out.len()` must be a multiple of `dim()`, and
+    /// the last index must be below `num_points()`.
+    ///
+    /// Gives exactly the values of [`point`](Sampler::point), faster where a sampler can step
+    /// from one point to the next.
+    fn fill(&self, start: u64, out: &mut [f64]) {
+        let d = self.dim();
+        for (k, p) in out.chunks_exact_mut(d).enumerate() {
+            self.point(start + k as u64, p);
+        }
+    }
+}
+
+/// How a low-discrepancy sequence is randomized.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scramble {
+    /// The classic deterministic sequence: Sobol and Halton start at the origin.
+    None,
+    /// Hash-based nested uniform (Owen) scrambling in base 2 (Sobol).
+    Owen,
+    /// Independent random digit permutations for every digit position, plus a random tail
+    /// below the last digit (Halton).
+    Permute,
+}
+
+impl Scramble {
+    /// Every scramble, in the order the CLI lists them.
+    pub const ALL: [Scramble; 3] = [Scramble::None, Scramble::Owen, Scramble::Permute];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scramble::None => "none",
+            Scramble::Owen => "owen",
+            Scramble::Permute => "permute",
+        }
+    }
+}
+
+impl fmt::Display for Scramble {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Scramble {
+    type Err = ParseSamplerError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Scramble::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                ParseSamplerError::new("scramble", s, &Scramble::ALL.map(Scramble::name))
+            })
+    }
+}
+
+/// The samplers of this crate, by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SamplerKind {
+    /// [`Uniform`]: iid points.
+    Uniform,
+    /// [`Stratified`]: jittered grid.
+    Stratified,
+    /// [`LatinHypercube`]: Latin hypercube.
+    Lhs,
+    /// [`Sobol`]: Sobol sequence.
+    Sobol,
+    /// [`Halton`]: Halton sequence.
+    Halton,
+}
+
+impl SamplerKind {
+    /// Every sampler, in the order tables list them.
+    pub const ALL: [SamplerKind; 5] = [
+        SamplerKind::Uniform,
+        SamplerKind::Stratified,
+        SamplerKind::Lhs,
+        SamplerKind::Sobol,
+        SamplerKind::Halton,
+    ];
+
+    /// The name used on the command line and in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplerKind::Uniform => "uniform",
+            SamplerKind::Stratified => "stratified",
+            SamplerKind::Lhs => "lhs",
+            SamplerKind::Sobol => "sobol",
+            SamplerKind::Halton => "halton",
+        }
+    }
+
+    /// The randomization used when none is asked for: Owen scrambling for Sobol, digit
+    /// permutations for Halton, `None` for the samplers that are random by construction.
+    pub fn default_scramble(self) -> Option<Scramble> {
+        match self {
+            SamplerKind::Sobol => Some(Scramble::Owen),
+            SamplerKind::Halton => Some(Scramble::Permute),
+            _ => None,
+        }
+    }
+
+    /// The largest dimension this sampler supports.
+    pub fn max_dim(self) -> usize {
+        match self {
+            SamplerKind::Sobol => Sobol::MAX_DIM,
+            SamplerKind::Halton => Halton::MAX_DIM,
+            _ => usize::MAX,
+        }
+    }
+
+    /// Builds this sampler with its default randomization: `n` points in `dim` dimensions,
+    /// every random choice derived from `seed`.
+    ///
+    /// # Errors
+    /// As for [`build_scrambled`](Self::build_scrambled).
+    pub fn build(self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
+        self.build_scrambled(dim, n, seed, self.default_scramble())
+    }
+
+    /// Builds this sampler with an explicit randomization (`None` for the samplers that take
+    /// none).
+    ///
+    /// # Errors
+    /// [`SamplerError`] for `n = 0`, `dim = 0`, `dim` above [`max_dim`](Self::max_dim), `n`
+    /// beyond the sampler's limit, a stratified `n` that is not a perfect `dim`-th power, or a
+    /// scramble the sampler does not support.
+    pub fn build_scrambled(
+        self,
+        dim: usize,
+        n: u64,
+        seed: u64,
+        scramble: Option<Scramble>,
+    ) -> Result<AnySampler, SamplerError> {
+        let unsupported = |s| SamplerError::ScrambleUnsupported {
+            sampler: self,
+            scramble: s,
+        };
+        Ok(match (self, scramble) {
+            (SamplerKind::Uniform, None) => AnySampler::Uniform(Uniform::new(dim, n, seed)?),
+            (SamplerKind::Stratified, None) => {
+                AnySampler::Stratified(Stratified::new(dim, n, seed)?)
+            }
+            (SamplerKind::Lhs, None) => AnySampler::Lhs(LatinHypercube::new(dim, n, seed)?),
+            (SamplerKind::Sobol, Some(s @ (Scramble::None | Scramble::Owen))) => {
+                AnySampler::Sobol(Sobol::new(dim, n, seed, s == Scramble::Owen)?)
+            }
+            (SamplerKind::Halton, Some(s @ (Scramble::None | Scramble::Permute))) => {
+                AnySampler::Halton(Halton::new(dim, n, seed, s == Scramble::Permute)?)
+            }
+            (_, Some(s)) => return Err(unsupported(s)),
+            (_, None) => return Err(SamplerError::ScrambleRequired { sampler: self }),
+        })
+    }
+}
+
+impl fmt::Display for SamplerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for SamplerKind {
+    type Err = ParseSamplerError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        SamplerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                ParseSamplerError::new("sampler", s, &SamplerKind::ALL.map(SamplerKind::name))
+            })
+    }
+}
+
+/// Any sampler of this crate, chosen at run time (a tagged union, as pbrt's `Sampler`).
+#[derive(Clone, Debug)]
+pub enum AnySampler {
+    /// See [`Uniform`].
+    Uniform(Uniform),
+    /// See [`Stratified`].
+    Stratified(Stratified),
+    /// See [`LatinHypercube`].
+    Lhs(LatinHypercube),
+    /// See [`Sobol`].
+    Sobol(Sobol),
+    /// See [`Halton`].
+    Halton(Halton),
+}
+
+impl AnySampler {
+    /// Which sampler this is.
+    pub fn kind(&self) -> SamplerKind {
+        match self {
+            AnySampler::Uniform(_) => SamplerKind::Uniform,
+            AnySampler::Stratified(_) => SamplerKind::Stratified,
+            AnySampler::Lhs(_) => SamplerKind::Lhs,
+            AnySampler::Sobol(_) => SamplerKind::Sobol,
+            AnySampler::Halton(_) => SamplerKind::Halton,
+        }
+    }
+
+    fn inner(&self) -> &dyn Sampler {
+        match self {
+            AnySampler::Uniform(s) => s,
+            AnySampler::Stratified(s) => s,
+            AnySampler::Lhs(s) => s,
+            AnySampler::Sobol(s) => s,
+            AnySampler::Halton(s) => s,
+        }
+    }
+}
+
+impl Sampler for AnySampler {
+    fn dim(&self) -> usize {
+        self.inner().dim()
+    }
+
+    fn num_points(&self) -> u64 {
+        self.inner().num_points()
+    }
+
+    fn point(&self, index: u64, out: &mut [f64]) {
+        self.inner().point(index, out)
+    }
+
+    fn fill(&self, start: u64, out: &mut [f64]) {
+        self.inner().fill(start, out)
+    }
+}
+
+/// Checks the parameters every sampler shares.
+pub(crate) fn check_common(
+    sampler: SamplerKind,
+    dim: usize,
+    n: u64,
+    max_n: u64,
+) -> Result<(), SamplerError> {
+    if n == 0 {
+        return Err(SamplerError::ZeroSamples);
+    }
+    if dim == 0 {
+        return Err(SamplerError::ZeroDimension);
+    }
+    if dim > sampler.max_dim() {
+        return Err(SamplerError::DimensionTooLarge {
+            sampler,
+            dim,
+            max: sampler.max_dim(),
+        });
+    }
+    if n > max_n {
+        return Err(SamplerError::TooManySamples {
+            sampler,
+            samples: n,
+            max: max_n,
+        });
+    }
+    Ok(())
+}

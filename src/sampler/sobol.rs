@@ -1,0 +1,187 @@
+//! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
+
+use super::hash::{owen_scramble_reversed, stream_key, wyrand};
+use super::{Sampler, SamplerError, SamplerKind, check_common};
+use std::sync::{Arc, OnceLock};
+
+/// `2^-32`, the resolution of 32-bit Sobol coordinates.
+const INV_2_32: f64 = 1.0 / 4_294_967_296.0;
+
+/// The Sobol sequence (Sobol' 1967) in base 2 with the Joe–Kuo `new-joe-kuo-6.21201` direction
+/// numbers (Joe and Kuo 2008), 32-bit, in Gray-code order.
+///
+/// Coordinate `j` of point `i` is `x = ⊕ₖ gₖ vⱼ,ₖ · 2^-32`, the XOR of the direction numbers
+/// `vⱼ,ₖ` selected by the bits `gₖ` of the Gray code `g = i ⊕ (i >> 1)`. Gray-code order is the
+/// order of scipy's `qmc.Sobol` and lets [`fill`](Sampler::fill) step from point `i - 1` to `i`
+/// with one XOR per coordinate. The first `2^m` points form a (t, m, d)-net; dimensions 1 and 2
+/// form a (0, 2)-sequence.
+///
+/// # Scrambling
+/// With `scramble = true` every coordinate is passed through a hash-based nested uniform (Owen)
+/// scramble keyed by the seed and the dimension (Burley 2020). The scrambled points are
+/// uniformly distributed on `[0, 1)^d` (up to the 2^-32 resolution), keep the net property, and
+/// independent seeds give independent randomizations — the basis of honest RQMC error bars.
+///
+/// # Convergence
+/// Scrambled nets: `Var F̂ = o(1/n)` for any square-integrable `f`, and `O(n^-3 (log n)^(d-1))`
+/// for smooth `f` (Owen 1997): RMSE `O(n^-3/2+ε)`, best at `n` a power of two.
+///
+/// # Limits
+/// `d ≤ 21201`, `n ≤ 2^32`.
+///
+/// # Example
+/// ```
+/// use mcint::sampler::{Sampler, Sobol};
+///
+/// let s = Sobol::new(2, 4, 0, false).unwrap();
+/// let mut pts = [0.0; 8];
+/// s.fill(0, &mut pts);
+/// assert_eq!(pts, [0.0, 0.0, 0.5, 0.5, 0.75, 0.25, 0.25, 0.75]);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Sobol {
+    dim: usize,
+    n: u64,
+    /// Bit-reversed direction numbers, `[bit · dim + j]`, 32 bits.
+    directions: Arc<[u32]>,
+    /// Per-dimension scramble keys, `None` when unscrambled.
+    keys: Option<Vec<u32>>,
+}
+
+impl Sobol {
+    /// The largest dimension: the Joe–Kuo table has 21201.
+    pub const MAX_DIM: usize = 21201;
+    /// The period of 32-bit Sobol points.
+    pub const MAX_SAMPLES: u64 = 1 << 32;
+
+    /// The first `n` points of the `dim`-dimensional Sobol sequence, Owen-scrambled with `seed`
+    /// when `scramble` is true (the seed is unused otherwise).
+    ///
+    /// # Errors
+    /// [`SamplerError::DimensionTooLarge`] above [`Self::MAX_DIM`],
+    /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
+    pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
+        check_common(SamplerKind::Sobol, dim, n, Self::MAX_SAMPLES)?;
+        let key = stream_key(seed, 4);
+        Ok(Sobol {
+            dim,
+            n,
+            directions: directions(dim),
+            keys: scramble.then(|| (0..dim).map(|j| wyrand(key, j as u64) as u32).collect()),
+        })
+    }
+
+    #[inline(always)]
+    fn finish(&self, j: usize, reversed: u32) -> f64 {
+        to_unit(match &self.keys {
+            Some(keys) => owen_scramble_reversed(reversed, keys[j]),
+            None => reversed,
+        })
+    }
+}
+
+/// Bit-reversed direction numbers for the first `dim` dimensions, `[bit · dim + j]`.
+///
+/// The Joe–Kuo table is parsed once per process (the 1000-dimension table when it suffices);
+/// each call then lays out the numbers for its own dimension.
+fn directions(dim: usize) -> Arc<[u32]> {
+    use sobol::params::JoeKuoD6;
+    static STANDARD: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
+    static EXTENDED: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
+    let table = if dim <= 1000 {
+        STANDARD.get_or_init(|| {
+            sobol::Sobol::<u32>::init_direction_vals::<u32>(1000, 32, &JoeKuoD6::standard())
+        })
+    } else {
+        EXTENDED.get_or_init(|| {
+            sobol::Sobol::<u32>::init_direction_vals::<u32>(
+                Sobol::MAX_DIM,
+                32,
+                &JoeKuoD6::extended(),
+            )
+        })
+    };
+    let mut out = vec![0u32; 32 * dim];
+    for (j, column) in table[..dim].iter().enumerate() {
+        for (bit, &v) in column.iter().enumerate() {
+            out[bit * dim + j] = v.reverse_bits();
+        }
+    }
+    out.into()
+}
+
+impl Sampler for Sobol {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn num_points(&self) -> u64 {
+        self.n
+    }
+
+    fn point(&self, index: u64, out: &mut [f64]) {
+        debug_assert!(index < Self::MAX_SAMPLES && out.len() == self.dim);
+        let gray = index ^ (index >> 1);
+        for (j, x) in out.iter_mut().enumerate() {
+            let mut r = 0u32;
+            let mut g = gray;
+            while g != 0 {
+                let bit = g.trailing_zeros() as usize;
+                r ^= self.directions[bit * self.dim + j];
+                g &= g - 1;
+            }
+            *x = self.finish(j, r);
+        }
+    }
+
+    fn fill(&self, start: u64, out: &mut [f64]) {
+        let d = self.dim;
+        debug_assert!(out.len() % d == 0);
+        // Columns are processed in groups of up to GROUP dimensions so that the state (the
+        // bit-reversed, unscrambled coordinates) lives on the stack. Consecutive Gray codes
+        // differ in the bit at the trailing zeros of the index: one XOR per coordinate.
+        const GROUP: usize = 64;
+        let mut state = [0u32; GROUP];
+        for j0 in (0..d).step_by(GROUP) {
+            let w = GROUP.min(d - j0);
+            let state = &mut state[..w];
+            state.fill(0);
+            let mut g = start ^ (start >> 1);
+            while g != 0 {
+                let row = g.trailing_zeros() as usize * d + j0;
+                for (s, &v) in state.iter_mut().zip(&self.directions[row..row + w]) {
+                    *s ^= v;
+                }
+                g &= g - 1;
+            }
+            for (k, row) in out.chunks_exact_mut(d).enumerate() {
+                if k > 0 {
+                    let bit = (start + k as u64).trailing_zeros() as usize * d + j0;
+                    for (s, &v) in state.iter_mut().zip(&self.directions[bit..bit + w]) {
+                        *s ^= v;
+                    }
+                }
+                let row = &mut row[j0..j0 + w];
+                match &self.keys {
+                    Some(keys) => {
+                        for ((x, &s), &key) in row.iter_mut().zip(&*state).zip(&keys[j0..j0 + w]) {
+                            *x = to_unit(owen_scramble_reversed(s, key));
+                        }
+                    }
+                    None => {
+                        for (x, &s) in row.iter_mut().zip(&*state) {
+                            *x = to_unit(s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A bit-reversed 32-bit coordinate as a double in `[0, 1)`.
+#[inline(always)]
+fn to_unit(reversed: u32) -> f64 {
+    // v/2^32 = (v − 2^31)/2^32 + ½, exactly: the signed i32 → f64 conversion vectorizes.
+    f64::from((reversed.reverse_bits() ^ 0x8000_0000) as i32) * INV_2_32 + 0.5
+}

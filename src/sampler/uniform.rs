@@ -1,0 +1,83 @@
+//! Independent uniform points.
+
+use super::hash::{stream_key, unit_f64, wyrand};
+use super::{Sampler, SamplerError, SamplerKind, check_common};
+
+/// `n` independent, uniformly distributed points in `[0, 1)^d`.
+///
+/// Coordinate `j` of point `i` is the top 53 bits of the wyrand counter-based generator at
+/// counter `i·d + j`, keyed by the seed: a pure function of `(seed, i, j)` with no state to
+/// share between threads. Each coordinate is uniform on the 2^53 doubles `k·2^-53`.
+///
+/// # Convergence
+/// For `f` of finite variance `σ²`, `F̂ = (1/n) Σ f(xᵢ)` has `Var F̂ = σ²/n`: RMSE `O(n^-1/2)`.
+///
+/// # Notes
+/// Different seeds select streams at unrelated offsets of the generator's 2^64 period, so two
+/// streams of `n·d` numbers overlap with probability about `2·n·d/2^64`.
+///
+/// # Example
+/// ```
+/// use mcint::sampler::{Sampler, Uniform};
+///
+/// let s = Uniform::new(3, 10, 42).unwrap();
+/// let mut p = [0.0; 3];
+/// s.point(7, &mut p);
+/// assert!(p.iter().all(|&x| (0.0..1.0).contains(&x)));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Uniform {
+    dim: usize,
+    n: u64,
+    key: u64,
+}
+
+impl Uniform {
+    /// `n` iid points in `dim` dimensions from `seed`.
+    ///
+    /// # Errors
+    /// [`SamplerError::ZeroSamples`] and [`SamplerError::ZeroDimension`].
+    pub fn new(dim: usize, n: u64, seed: u64) -> Result<Self, SamplerError> {
+        check_common(SamplerKind::Uniform, dim, n, u64::MAX)?;
+        Ok(Uniform {
+            dim,
+            n,
+            key: stream_key(seed, 0),
+        })
+    }
+
+    /// Coordinate `j` of point `i`.
+    #[inline(always)]
+    pub fn coordinate(&self, i: u64, j: usize) -> f64 {
+        unit_f64(wyrand(
+            self.key,
+            i.wrapping_mul(self.dim as u64).wrapping_add(j as u64),
+        ))
+    }
+}
+
+impl Sampler for Uniform {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn num_points(&self) -> u64 {
+        self.n
+    }
+
+    fn point(&self, index: u64, out: &mut [f64]) {
+        debug_assert_eq!(out.len(), self.dim);
+        let base = index.wrapping_mul(self.dim as u64);
+        for (j, x) in out.iter_mut().enumerate() {
+            *x = unit_f64(wyrand(self.key, base.wrapping_add(j as u64)));
+        }
+    }
+
+    fn fill(&self, start: u64, out: &mut [f64]) {
+        // The coordinates of consecutive points are consecutive counters.
+        let base = start.wrapping_mul(self.dim as u64);
+        for (k, x) in out.iter_mut().enumerate() {
+            *x = unit_f64(wyrand(self.key, base.wrapping_add(k as u64)));
+        }
+    }
+}

@@ -1,0 +1,356 @@
+//! Samplers: published reference points, stratification properties, uniformity, determinism
+//! and bad input.
+
+mod common;
+
+use common::{all_points, chi2_critical};
+use mcint::sampler::{
+    AnySampler, Halton, LatinHypercube, Sampler, SamplerError, SamplerKind, Scramble, Sobol,
+    Stratified, Uniform,
+};
+
+/// `scipy.stats.qmc.Sobol(d=5, scramble=False).random(16)` (scipy 1.17.1).
+const SCIPY_SOBOL_D5: [f64; 80] = [
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.5, 0.5, 0.5, 0.75, 0.25, 0.25, 0.25, 0.75, 0.25, 0.75,
+    0.75, 0.75, 0.25, 0.375, 0.375, 0.625, 0.875, 0.375, 0.875, 0.875, 0.125, 0.375, 0.875, 0.625,
+    0.125, 0.875, 0.625, 0.625, 0.125, 0.625, 0.375, 0.125, 0.125, 0.1875, 0.3125, 0.9375, 0.4375,
+    0.5625, 0.6875, 0.8125, 0.4375, 0.9375, 0.0625, 0.9375, 0.0625, 0.6875, 0.1875, 0.3125, 0.4375,
+    0.5625, 0.1875, 0.6875, 0.8125, 0.3125, 0.1875, 0.3125, 0.5625, 0.9375, 0.8125, 0.6875, 0.8125,
+    0.0625, 0.4375, 0.5625, 0.4375, 0.0625, 0.8125, 0.1875, 0.0625, 0.9375, 0.5625, 0.3125, 0.6875,
+];
+
+/// Points 1021..1025 of the same sequence (`fast_forward(1021)`), where higher direction
+/// numbers are in play.
+const SCIPY_SOBOL_D5_1021: [f64; 20] = [
+    0.7509765625,
+    0.5029296875,
+    0.8623046875,
+    0.3955078125,
+    0.9365234375,
+    0.5009765625,
+    0.2529296875,
+    0.1123046875,
+    0.6455078125,
+    0.6865234375,
+    0.0009765625,
+    0.7529296875,
+    0.6123046875,
+    0.1455078125,
+    0.1865234375,
+    0.00146484375,
+    0.37646484375,
+    0.44775390625,
+    0.48681640625,
+    0.55712890625,
+];
+
+/// `scipy.stats.qmc.Halton(d=3, scramble=False).random(8)`.
+const SCIPY_HALTON_D3: [f64; 24] = [
+    0.0,
+    0.0,
+    0.0,
+    0.5,
+    0.3333333333333333,
+    0.2,
+    0.25,
+    0.6666666666666666,
+    0.4,
+    0.75,
+    0.1111111111111111,
+    0.6000000000000001,
+    0.125,
+    0.4444444444444444,
+    0.8,
+    0.625,
+    0.7777777777777777,
+    0.04,
+    0.375,
+    0.2222222222222222,
+    0.24000000000000002,
+    0.875,
+    0.5555555555555556,
+    0.44,
+];
+
+#[test]
+fn unscrambled_sobol_equals_scipy() {
+    let s = Sobol::new(5, 2048, 0, false).unwrap();
+    let mut head = [0.0; 80];
+    s.fill(0, &mut head);
+    assert_eq!(head, SCIPY_SOBOL_D5);
+    let mut tail = [0.0; 20];
+    s.fill(1021, &mut tail);
+    assert_eq!(tail, SCIPY_SOBOL_D5_1021);
+}
+
+#[test]
+fn unscrambled_sobol_in_high_dimensions_equals_scipy() {
+    // scipy: Sobol(d=1111, scramble=False), fast_forward(77), coordinates 100, 999, 1000, 1110
+    // (the last two come from the 21201-dimension table).
+    let s = Sobol::new(1111, 128, 0, false).unwrap();
+    let mut p = vec![0.0; 1111];
+    s.point(77, &mut p);
+    assert_eq!(
+        [p[100], p[999], p[1000], p[1110]],
+        [0.8984375, 0.5546875, 0.0234375, 0.2265625]
+    );
+}
+
+#[test]
+fn unscrambled_halton_equals_scipy() {
+    let s = Halton::new(3, 8, 0, false).unwrap();
+    let mut pts = [0.0; 24];
+    s.fill(0, &mut pts);
+    for (k, (a, b)) in pts.iter().zip(SCIPY_HALTON_D3).enumerate() {
+        // scipy sums digit terms; we divide once (correctly rounded): equal to an ulp.
+        assert!((a - b).abs() <= 2e-16, "coordinate {k}: {a} vs {b}");
+    }
+}
+
+/// One sampler of every kind (default randomization) in `dim` dimensions with `n` points.
+fn every_sampler(dim: usize, n: u64, seed: u64) -> Vec<AnySampler> {
+    SamplerKind::ALL
+        .into_iter()
+        .map(|k| k.build(dim, n, seed).unwrap())
+        .collect()
+}
+
+#[test]
+fn stratified_puts_one_point_in_every_cell() {
+    for (dim, m) in [(1usize, 64u64), (2, 32), (3, 10)] {
+        let n = m.pow(dim as u32);
+        let s = Stratified::new(dim, n, 9).unwrap();
+        let mut hits = vec![0u32; n as usize];
+        let mut p = vec![0.0; dim];
+        for i in 0..n {
+            s.point(i, &mut p);
+            let cell = p.iter().fold(0u64, |c, &x| c * m + (x * m as f64) as u64);
+            hits[cell as usize] += 1;
+        }
+        assert!(hits.iter().all(|&h| h == 1), "dim {dim}");
+    }
+}
+
+#[test]
+fn lhs_puts_one_point_in_every_interval_of_every_dimension() {
+    for n in [1u64, 2, 7, 100, 1000, 4096] {
+        let dim = 5;
+        let s = LatinHypercube::new(dim, n, n).unwrap();
+        let mut p = vec![0.0; dim];
+        let mut hits = vec![vec![0u32; n as usize]; dim];
+        for i in 0..n {
+            s.point(i, &mut p);
+            for (j, &x) in p.iter().enumerate() {
+                hits[j][(x * n as f64) as usize] += 1;
+            }
+        }
+        assert!(hits.iter().flatten().all(|&h| h == 1), "n = {n}");
+    }
+}
+
+/// Every elementary interval `[a/2^k, (a+1)/2^k) × [b/2^(m−k), (b+1)/2^(m−k))` of volume
+/// `2^-m` holds exactly one of the first `2^m` points in dimensions (1, 2).
+#[test]
+fn scrambled_sobol_keeps_the_net_property() {
+    for seed in [0u64, 1, 2] {
+        let s = Sobol::new(4, 1 << 10, seed, true).unwrap();
+        let pts = all_points(&AnySampler::Sobol(s));
+        for m in 0..=10u32 {
+            let count = 1usize << m;
+            for k in 0..=m {
+                let (nx, ny) = (1u64 << k, 1u64 << (m - k));
+                let mut hits = vec![0u32; count];
+                for p in pts.chunks_exact(4).take(count) {
+                    let (a, b) = ((p[0] * nx as f64) as u64, (p[1] * ny as f64) as u64);
+                    hits[(a * ny + b) as usize] += 1;
+                }
+                assert!(hits.iter().all(|&h| h == 1), "seed {seed}, m {m}, k {k}");
+            }
+        }
+    }
+}
+
+#[test]
+fn scrambled_halton_keeps_one_point_per_interval() {
+    let s = Halton::new(3, 125, 4, true).unwrap();
+    let pts = all_points(&AnySampler::Halton(s));
+    for (j, b) in [2u64, 3, 5].into_iter().enumerate() {
+        // The first b^k points occupy the b^k intervals of width b^-k once each.
+        let mut k = 1;
+        while b.pow(k) <= 125 {
+            let cells = b.pow(k) as usize;
+            let mut hits = vec![0u32; cells];
+            for p in pts.chunks_exact(3).take(cells) {
+                hits[(p[j] * cells as f64) as usize] += 1;
+            }
+            assert!(hits.iter().all(|&h| h == 1), "base {b}, k {k}");
+            k += 1;
+        }
+    }
+}
+
+/// Chi-square test of the 2-D histogram of dimensions (`a`, `b`) on a 16 × 16 grid.
+///
+/// For iid points the statistic is χ²(255); the test rejects above its 1 − 10⁻⁴ quantile, so a
+/// correct iid sampler fails one seed with probability 10⁻⁴. Stratified and QMC designs are more
+/// uniform than iid and give far smaller statistics.
+fn chi2_uniform_2d(s: &AnySampler, a: usize, b: usize) -> (f64, f64) {
+    const BINS: usize = 16;
+    let d = s.dim();
+    let n = s.num_points() as usize;
+    let mut hist = vec![0u64; BINS * BINS];
+    for p in all_points(s).chunks_exact(d) {
+        assert!(p.iter().all(|x| (0.0..1.0).contains(x)));
+        let (x, y) = ((p[a] * BINS as f64) as usize, (p[b] * BINS as f64) as usize);
+        hist[x * BINS + y] += 1;
+    }
+    let expected = n as f64 / (BINS * BINS) as f64;
+    let stat = hist
+        .iter()
+        .map(|&o| (o as f64 - expected).powi(2) / expected)
+        .sum();
+    (stat, chi2_critical(BINS * BINS - 1, 1e-4))
+}
+
+#[test]
+fn every_sampler_passes_a_chi_square_uniformity_test() {
+    for s in every_sampler(4, 1 << 16, 2024) {
+        for (a, b) in [(0, 1), (2, 3), (0, 3)] {
+            let (stat, critical) = chi2_uniform_2d(&s, a, b);
+            assert!(
+                stat < critical,
+                "{:?} dims ({a},{b}): χ² = {stat} ≥ {critical}",
+                s.kind()
+            );
+        }
+    }
+    // The unscrambled sequences too.
+    for kind in [SamplerKind::Sobol, SamplerKind::Halton] {
+        let s = kind
+            .build_scrambled(2, 1 << 16, 0, Some(Scramble::None))
+            .unwrap();
+        let (stat, critical) = chi2_uniform_2d(&s, 0, 1);
+        assert!(stat < critical, "{kind} unscrambled: χ² = {stat}");
+    }
+}
+
+#[test]
+fn fill_equals_point_in_any_order() {
+    for dim in [1usize, 3, 70] {
+        let n = if dim == 70 { 1 } else { 4096 };
+        for s in SamplerKind::ALL.into_iter().flat_map(|k| {
+            let mut v = vec![k.build(dim, n, 5).unwrap()];
+            if k.default_scramble().is_some() {
+                v.push(k.build_scrambled(dim, n, 5, Some(Scramble::None)).unwrap());
+            }
+            v
+        }) {
+            let all = all_points(&s);
+            let mut p = vec![0.0; dim];
+            // Random access in a scrambled order, and blocks starting anywhere.
+            for i in (0..n).rev().step_by(7) {
+                s.point(i, &mut p);
+                assert_eq!(
+                    p,
+                    all[i as usize * dim..(i as usize + 1) * dim],
+                    "{:?} point {i}",
+                    s.kind()
+                );
+            }
+            let start = n / 3;
+            let mut block = vec![0.0; (n - start) as usize * dim];
+            s.fill(start, &mut block);
+            assert_eq!(block, all[start as usize * dim..], "{:?}", s.kind());
+        }
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_points_and_another_seed_other_points() {
+    for kind in SamplerKind::ALL {
+        let a = all_points(&kind.build(3, 1000, 11).unwrap());
+        let b = all_points(&kind.build(3, 1000, 11).unwrap());
+        let c = all_points(&kind.build(3, 1000, 12).unwrap());
+        assert_eq!(a, b, "{kind}");
+        assert_ne!(a, c, "{kind}");
+    }
+}
+
+#[test]
+fn sobol_supports_21201_dimensions() {
+    let s = Sobol::new(21201, 4, 1, true).unwrap();
+    let mut p = vec![0.0; 21201];
+    s.point(3, &mut p);
+    assert!(p.iter().all(|x| (0.0..1.0).contains(x)));
+}
+
+#[test]
+fn halton_supports_1000_dimensions() {
+    let s = Halton::new(1000, 64, 1, true).unwrap();
+    assert_eq!(s.bases().last(), Some(7919));
+    let pts = all_points(&AnySampler::Halton(s));
+    assert!(pts.iter().all(|x| (0.0..1.0).contains(x)));
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    use SamplerError::*;
+    for kind in SamplerKind::ALL {
+        assert_eq!(kind.build(2, 0, 0).unwrap_err(), ZeroSamples, "{kind}");
+        assert_eq!(kind.build(0, 4, 0).unwrap_err(), ZeroDimension, "{kind}");
+    }
+    assert!(matches!(
+        Sobol::new(21202, 4, 0, true),
+        Err(DimensionTooLarge {
+            dim: 21202,
+            max: 21201,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Halton::new(1001, 4, 0, true),
+        Err(DimensionTooLarge {
+            dim: 1001,
+            max: 1000,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Sobol::new(2, (1 << 32) + 1, 0, true),
+        Err(TooManySamples {
+            max: 4294967296,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Halton::new(2, 1 << 33, 0, true),
+        Err(TooManySamples { .. })
+    ));
+    assert!(matches!(
+        LatinHypercube::new(2, 1 << 33, 0),
+        Err(TooManySamples { .. })
+    ));
+    assert!(matches!(
+        Stratified::new(3, 1000 + 1, 0),
+        Err(NotAGridCount {
+            below: Some(1000),
+            above: Some(1331),
+            ..
+        })
+    ));
+    assert!(matches!(
+        SamplerKind::Uniform.build_scrambled(2, 4, 0, Some(Scramble::Owen)),
+        Err(ScrambleUnsupported { .. })
+    ));
+    assert!(matches!(
+        SamplerKind::Halton.build_scrambled(2, 4, 0, Some(Scramble::Owen)),
+        Err(ScrambleUnsupported { .. })
+    ));
+    assert!(Uniform::new(1, u64::MAX, 0).is_ok());
+    let unknown = "sobel".parse::<SamplerKind>().unwrap_err().to_string();
+    assert_eq!(
+        unknown,
+        "unknown sampler 'sobel'; expected one of uniform, stratified, lhs, sobol, halton"
+    );
+    assert!("owen".parse::<Scramble>().is_ok() && "xor".parse::<Scramble>().is_err());
+}

@@ -35,3 +35,8 @@ pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;
 pub mod sampler;
+
+// The README's examples are compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

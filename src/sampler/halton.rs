@@ -1,6 +1,6 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
-use super::hash::{stream_key, unit_f64, wyrand};
+use super::hash::{splitmix, stream_key, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -236,7 +236,7 @@ impl Sampler for Halton {
                         start,
                         out,
                         |k, d| u64::from(perms[r.offset + k * base + d as usize]),
-                        |i| unit_f64(wyrand(key, i * dim + j as u64)),
+                        |i| unit_f64(splitmix(key, i * dim + j as u64)),
                     );
                 }
                 None => self.fill_column(j, start, out, |_, d| d, |_| 0.0),

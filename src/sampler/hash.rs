@@ -3,36 +3,30 @@
 //! Each sampler draws its random numbers as pure functions of `(seed, index, dimension)`, so any
 //! point can be computed on any thread in any order. The functions here are the building blocks.
 
-/// Increment of the wyrand counter (Wang Yi's `wyrand`), an odd 64-bit constant.
-const WY_INCREMENT: u64 = 0xa076_1d64_78bd_642f;
-/// Second wyrand constant, mixed into the multiplication.
-const WY_MIX: u64 = 0xe703_7ed1_a0b4_28db;
+/// The SplitMix64 increment `γ = ⌊2^64/φ⌋` (odd), as in Steele, Lea and Flood (2014).
+const GOLDEN_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 
-/// `2^-53`: maps the top 53 bits of a `u64` onto `[0, 1)` with full `f64` precision.
-const INV_2_53: f64 = 1.0 / (1u64 << 53) as f64;
-
-/// The wyrand output function at counter value `counter` of the stream keyed by `key`.
+/// SplitMix64 at counter value `counter` of the stream keyed by `key`: `mix64(key + counter·γ)`.
 ///
-/// wyrand is the counter-based generator `s_k = key + k·γ`, `x_k = mum(s_k, s_k ⊕ c)`, where `mum`
-/// folds the 128-bit product of its arguments to 64 bits. Jumping to any `k` costs one multiply,
-/// and independent counters have no dependency chain, so loops over `k` pipeline and vectorize.
+/// SplitMix64 is counter-based: jumping to any `counter` costs one multiply, and independent
+/// counters have no dependency chain, so loops over them vectorize (AVX2 lanes of 64 bits).
 #[inline(always)]
-pub(crate) fn wyrand(key: u64, counter: u64) -> u64 {
-    let s = key.wrapping_add(counter.wrapping_mul(WY_INCREMENT));
-    let r = u128::from(s) * u128::from(s ^ WY_MIX);
-    (r as u64) ^ ((r >> 64) as u64)
+pub(crate) fn splitmix(key: u64, counter: u64) -> u64 {
+    mix64(key.wrapping_add(counter.wrapping_mul(GOLDEN_GAMMA)))
 }
 
-/// The top 53 bits of `bits` as a double in `[0, 1)`.
+/// The top 52 bits of `bits` as a double in `[0, 1)`: a multiple of 2^-52.
+///
+/// Built by placing the bits in the mantissa of a double in `[1, 2)` and subtracting 1, two
+/// instructions that vectorize on every x86-64 (an integer → double conversion does not).
 #[inline(always)]
 pub(crate) fn unit_f64(bits: u64) -> f64 {
-    // Through i64: a signed conversion is one instruction on x86-64, an unsigned one is not.
-    ((bits >> 11) as i64) as f64 * INV_2_53
+    f64::from_bits(0x3ff0_0000_0000_0000 | (bits >> 12)) - 1.0
 }
 
 /// SplitMix64's finalizer (Steele, Lea and Flood 2014): a bijective 64-bit mixer used to derive
 /// independent keys from a user seed and a purpose tag.
-#[inline]
+#[inline(always)]
 pub(crate) fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
@@ -43,7 +37,7 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
 /// distinct seeds, get unrelated keys.
 #[inline]
 pub(crate) fn stream_key(seed: u64, stream: u64) -> u64 {
-    mix64(mix64(seed ^ 0x6a09_e667_f3bc_c909).wrapping_add(stream.wrapping_mul(WY_INCREMENT)))
+    mix64(mix64(seed ^ 0x6a09_e667_f3bc_c909).wrapping_add(stream.wrapping_mul(GOLDEN_GAMMA)))
 }
 
 /// Element `i` of a pseudo-random permutation of `0..len`, chosen by `key` (Kensler 2013,

@@ -1,6 +1,6 @@
 //! Latin hypercube sampling.
 
-use super::hash::{permute, stream_key, unit_f64, wyrand};
+use super::hash::{permute, splitmix, stream_key, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
 
 /// `n` points such that in every dimension each interval `[k/n, (k+1)/n)` holds exactly one.
@@ -54,7 +54,7 @@ impl LatinHypercube {
             n_f64: n as f64,
             jitter_key: stream_key(seed, 2),
             keys: (0..dim)
-                .map(|j| wyrand(perm_key, j as u64) as u32)
+                .map(|j| splitmix(perm_key, j as u64) as u32)
                 .collect(),
         })
     }
@@ -74,7 +74,7 @@ impl Sampler for LatinHypercube {
         let base = index * self.dim as u64;
         for (j, (x, &key)) in out.iter_mut().zip(&self.keys).enumerate() {
             let stratum = permute(index as u32, self.n, key);
-            let u = unit_f64(wyrand(self.jitter_key, base + j as u64));
+            let u = unit_f64(splitmix(self.jitter_key, base + j as u64));
             *x = ((f64::from(stratum) + u) / self.n_f64).min(ONE_MINUS_EPSILON);
         }
     }

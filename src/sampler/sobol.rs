@@ -1,6 +1,6 @@
 //! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
 
-use super::hash::{owen_scramble_reversed, stream_key, wyrand};
+use super::hash::{owen_scramble_reversed, splitmix, stream_key};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
 use std::sync::{Arc, OnceLock};
 
@@ -67,7 +67,7 @@ impl Sobol {
             dim,
             n,
             directions: directions(dim),
-            keys: scramble.then(|| (0..dim).map(|j| wyrand(key, j as u64) as u32).collect()),
+            keys: scramble.then(|| (0..dim).map(|j| splitmix(key, j as u64) as u32).collect()),
         })
     }
 

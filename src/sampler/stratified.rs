@@ -1,6 +1,6 @@
 //! Jittered (stratified) sampling on a regular grid.
 
-use super::hash::{stream_key, unit_f64, wyrand};
+use super::hash::{splitmix, stream_key, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
 
 /// One uniformly jittered point in each cell of an `m × … × m` grid: `n = m^d` points.
@@ -104,7 +104,7 @@ impl Sampler for Stratified {
         for (j, x) in out.iter_mut().enumerate().rev() {
             let c = cell % self.m;
             cell /= self.m;
-            let u = unit_f64(wyrand(self.key, base + j as u64));
+            let u = unit_f64(splitmix(self.key, base + j as u64));
             *x = ((c as f64 + u) / m).min(ONE_MINUS_EPSILON);
         }
     }

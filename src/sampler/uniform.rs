@@ -1,13 +1,13 @@
 //! Independent uniform points.
 
-use super::hash::{stream_key, unit_f64, wyrand};
+use super::hash::{splitmix, stream_key, unit_f64};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
 
 /// `n` independent, uniformly distributed points in `[0, 1)^d`.
 ///
-/// Coordinate `j` of point `i` is the top 53 bits of the wyrand counter-based generator at
+/// Coordinate `j` of point `i` is the top 52 bits of the SplitMix64 counter-based generator at
 /// counter `i·d + j`, keyed by the seed: a pure function of `(seed, i, j)` with no state to
-/// share between threads. Each coordinate is uniform on the 2^53 doubles `k·2^-53`.
+/// share between threads. Each coordinate is uniform on the 2^52 doubles `k·2^-52`.
 ///
 /// # Convergence
 /// For `f` of finite variance `σ²`, `F̂ = (1/n) Σ f(xᵢ)` has `Var F̂ = σ²/n`: RMSE `O(n^-1/2)`.
@@ -49,7 +49,7 @@ impl Uniform {
     /// Coordinate `j` of point `i`.
     #[inline(always)]
     pub fn coordinate(&self, i: u64, j: usize) -> f64 {
-        unit_f64(wyrand(
+        unit_f64(splitmix(
             self.key,
             i.wrapping_mul(self.dim as u64).wrapping_add(j as u64),
         ))
@@ -69,7 +69,7 @@ impl Sampler for Uniform {
         debug_assert_eq!(out.len(), self.dim);
         let base = index.wrapping_mul(self.dim as u64);
         for (j, x) in out.iter_mut().enumerate() {
-            *x = unit_f64(wyrand(self.key, base.wrapping_add(j as u64)));
+            *x = unit_f64(splitmix(self.key, base.wrapping_add(j as u64)));
         }
     }
 
@@ -77,7 +77,7 @@ impl Sampler for Uniform {
         // The coordinates of consecutive points are consecutive counters.
         let base = start.wrapping_mul(self.dim as u64);
         for (k, x) in out.iter_mut().enumerate() {
-            *x = unit_f64(wyrand(self.key, base.wrapping_add(k as u64)));
+            *x = unit_f64(splitmix(self.key, base.wrapping_add(k as u64)));
         }
     }
 }

@@ -170,7 +170,11 @@ fn bad_input_gets_one_line_and_a_non_zero_exit() {
             &["pi", "--sampler", "sobel"],
             "uniform, stratified, lhs, sobol, halton",
         ),
-        (&["pi", "--samples", "0"], "at least 2"),
+        (&["pi", "--samples", "0"], "at least 1"),
+        (
+            &["pi", "--samples", "1", "--sampler", "uniform"],
+            "at least 2",
+        ),
         (
             &["points", "--dim", "0", "--samples", "4"],
             "dimension must be at least 1",
@@ -254,9 +258,203 @@ fn bad_input_gets_one_line_and_a_non_zero_exit() {
         ),
         (&["pi", "--threads", "0"], "at least 1"),
         (&["frobnicate"], "frobnicate"),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gauss",
+                "--dim",
+                "2",
+                "--samples",
+                "8",
+            ],
+            "keister",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "0",
+                "--samples",
+                "8",
+            ],
+            "at least 1",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "2",
+                "--samples",
+                "8",
+                "--a",
+                "1,2,3",
+            ],
+            "1 value",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "2",
+                "--samples",
+                "8",
+                "--a",
+                "-1",
+            ],
+            "a > 0",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "2",
+                "--samples",
+                "8",
+                "--u",
+                "2",
+            ],
+            "[0, 1]",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "2",
+                "--samples",
+                "8",
+                "--replicates",
+                "1",
+            ],
+            "R ≥ 2",
+        ),
+        (
+            &[
+                "integrate",
+                "--function",
+                "gaussian",
+                "--dim",
+                "2",
+                "--samples",
+                "1",
+                "--sampler",
+                "uniform",
+            ],
+            "at least 2",
+        ),
+        (
+            &["merge", "/nonexistent/a.json", "/nonexistent/b.json"],
+            "cannot read",
+        ),
     ];
     for (args, needle) in cases {
         let err = one_line_error(args);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn integrate_json_has_the_documented_keys_and_covers_the_exact_value() {
+    let o = mcint(
+        &[
+            "integrate",
+            "--function",
+            "product-peak",
+            "--dim",
+            "3",
+            "--samples",
+            "4096",
+            "--seed",
+            "2",
+            "--json",
+        ],
+        None,
+    );
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "estimate",
+        "std_error",
+        "ci_low",
+        "ci_high",
+        "samples",
+        "replicates",
+        "sampler",
+        "seed",
+        "exact",
+        "abs_error",
+        "elapsed_s",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["replicates"], 16);
+    let exact = v["exact"].as_f64().unwrap();
+    // 99.9% interval from the 95% one: t₁₅ quantiles 2.131 and 4.073.
+    let (lo, hi) = (
+        v["ci_low"].as_f64().unwrap(),
+        v["ci_high"].as_f64().unwrap(),
+    );
+    let (mid, half) = ((lo + hi) / 2.0, (hi - lo) / 2.0 * 4.073 / 2.131);
+    assert!((mid - exact).abs() < half, "{v}");
+}
+
+#[test]
+fn merged_parts_equal_their_combined_evidence() {
+    let dir = std::env::temp_dir().join(format!("mcint-merge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let part = |seed: &str, extra: &[&str]| {
+        let path = dir.join(format!("part{seed}{}.json", extra.len()));
+        let mut args = vec![
+            "integrate",
+            "--function",
+            "gaussian",
+            "--dim",
+            "2",
+            "--samples",
+            "1024",
+            "--seed",
+            seed,
+            "--json",
+            "--state-out",
+        ];
+        let p = path.to_str().unwrap().to_owned();
+        args.push(&p);
+        args.extend_from_slice(extra);
+        let o = mcint(&args, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        (p, v)
+    };
+    let (p1, v1) = part("1", &[]);
+    let (p2, v2) = part("2", &[]);
+    let o = mcint(&["merge", &p1, &p2, "--json"], None);
+    assert!(o.status.success());
+    let m: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(m["replicates"], 32);
+    assert_eq!(m["parts"], 2);
+    // 32 equal-size replicate means: the merged estimate is the average of the two parts'.
+    let avg = (v1["estimate"].as_f64().unwrap() + v2["estimate"].as_f64().unwrap()) / 2.0;
+    assert!((m["estimate"].as_f64().unwrap() - avg).abs() < 1e-15);
+    let se = |v: &serde_json::Value| v["std_error"].as_f64().unwrap();
+    assert!(se(&m) < se(&v1).max(se(&v2)));
+    // The same seed twice is not independent; another problem does not merge.
+    assert!(one_line_error(&["merge", &p1, &p1]).contains("reuses seed 1"));
+    let (p3, _) = part("3", &["--a", "5"]);
+    assert!(one_line_error(&["merge", &p1, &p3]).contains("different a"));
+    std::fs::write(dir.join("junk.json"), "{}").unwrap();
+    assert!(
+        one_line_error(&["merge", &p1, dir.join("junk.json").to_str().unwrap()])
+            .contains("not an mcint state file")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

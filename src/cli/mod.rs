@@ -2,10 +2,14 @@
 
 mod bench;
 mod demo;
+mod integrate;
+mod merge;
 mod pi;
 mod points;
+mod report;
 
 use clap::{Parser, Subcommand};
+use mcint::estimate::Integrator;
 use mcint::sampler::{SamplerKind, Scramble};
 use std::error::Error;
 use std::process::ExitCode;
@@ -33,6 +37,10 @@ enum Command {
     Points(points::Args),
     /// Estimate π from the fraction of points of the unit square inside the quarter circle.
     Pi(pi::Args),
+    /// Integrate a test function with a closed-form answer over the unit cube.
+    Integrate(integrate::Args),
+    /// Combine partial results written by `integrate --state-out`.
+    Merge(merge::Args),
     /// The tour: every sampler on π, written under an output folder.
     Demo(demo::Args),
     /// Measure throughput on this machine in a few seconds.
@@ -58,6 +66,18 @@ impl SamplerArgs {
         let scramble = self.scramble.or(self.sampler.default_scramble());
         Ok(self.sampler.build_scrambled(dim, n, self.seed, scramble)?)
     }
+
+    /// The integrator for this design with `samples` points per replicate.
+    fn integrator(&self, samples: u64, replicates: Option<u32>) -> Integrator {
+        let mut i = Integrator::new(self.sampler, samples).seed(self.seed);
+        if let Some(s) = self.scramble {
+            i = i.scramble(s);
+        }
+        if let Some(r) = replicates {
+            i = i.replicates(r);
+        }
+        i
+    }
 }
 
 /// Runs the parsed command line.
@@ -73,6 +93,8 @@ pub fn run(cli: Cli) -> CliResult {
     match cli.command {
         Command::Points(a) => points::run(a),
         Command::Pi(a) => pi::run(a),
+        Command::Integrate(a) => integrate::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Demo(a) => demo::run(a, cli.quiet),
         Command::Bench(a) => bench::run(a, cli.quiet),
     }

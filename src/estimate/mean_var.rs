@@ -86,6 +86,23 @@ impl MeanVar {
         self
     }
 
+    /// Merges `parts` pairwise in a fixed binary tree: `((p₀ p₁)(p₂ p₃))…`.
+    ///
+    /// Equal to merging them in a chain up to rounding, but the rounding error of the mean grows
+    /// like `log₂ m` instead of `m` for `m` parts, which matters when billions of samples with a
+    /// large offset arrive in millions of parts. The tree depends only on `parts.len()`, so the
+    /// result is reproducible.
+    pub fn merge_pairwise(parts: &[MeanVar]) -> MeanVar {
+        match parts {
+            [] => MeanVar::new(),
+            [one] => *one,
+            _ => {
+                let (left, right) = parts.split_at(parts.len().div_ceil(2));
+                MeanVar::merge_pairwise(left).merged(MeanVar::merge_pairwise(right))
+            }
+        }
+    }
+
     /// The number of values.
     pub fn count(&self) -> u64 {
         self.count

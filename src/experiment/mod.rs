@@ -1,3 +1,5 @@
 //! The problems the toolkit is demonstrated on.
 
+pub mod functions;
+pub mod peak;
 pub mod pi;

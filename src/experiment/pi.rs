@@ -10,7 +10,7 @@
 //! The indicator is discontinuous along the arc, so stratified and QMC designs converge at
 //! `n^-3/4` rather than `n^-1`: a gain over `n^-1/2`, smaller than for smooth integrands.
 
-use crate::estimate::{Estimate, MeanVar};
+use crate::estimate::{Estimate, Integral, IntegrateError, Integrator, MeanVar, Unit};
 use crate::sampler::Sampler;
 use rayon::prelude::*;
 
@@ -50,24 +50,59 @@ pub fn count_inside(sampler: &(impl Sampler + ?Sized)) -> u64 {
         .sum()
 }
 
-/// The π estimate from all points of `sampler`, with the iid standard error
+/// The samples `4·[u₁² + u₂² < 1]` of one design as an accumulator: `k` of the `n` points
+/// inside give mean `4k/n` and `M₂ = 16 k (1 − k/n)`.
+fn bernoulli_units(n: u64, k: u64) -> MeanVar {
+    let p = k as f64 / n as f64;
+    MeanVar::from_moments(n, 4.0 * p, 16.0 * k as f64 * (1.0 - p))
+}
+
+/// The π estimate from all points of one design, with the iid standard error
 /// `4 √(p̂(1 − p̂)/(n − 1))` of a Bernoulli mean.
 ///
-/// For stratified and QMC designs that error bar is conservative-to-meaningless (the points are
-/// not independent); replicate the design with independent seeds for an honest one.
+/// That error bar is honest for iid points only. For stratified and QMC designs use
+/// [`integrate_pi`], which replicates the design.
 ///
 /// # Panics
 /// If `sampler.dim() != 2` or it has fewer than two points.
 pub fn estimate_pi(sampler: &(impl Sampler + ?Sized)) -> Estimate {
     let n = sampler.num_points();
-    let k = count_inside(sampler);
-    let p = k as f64 / n as f64;
-    // The indicator's moments: mean p, M₂ = k(1 − p).
-    let scaled = MeanVar::from_moments(n, p, k as f64 * (1.0 - p));
-    let e = scaled.estimate().expect("at least two points");
-    Estimate {
-        mean: 4.0 * e.mean,
-        std_error: 4.0 * e.std_error,
-        ..e
+    bernoulli_units(n, count_inside(sampler))
+        .estimate()
+        .expect("at least two points")
+}
+
+/// π with honest error bars: one iid design with the Bernoulli standard error, or `R`
+/// independent randomizations of a stratified/QMC design with the Student-t interval on the
+/// replicate means (the integrator's replicate rules and seeds).
+///
+/// # Errors
+/// As for [`Integrator::run`]: bad sizes, or a replicate count that does not suit the design.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::Integrator;
+/// use mcint::experiment::pi::integrate_pi;
+/// use mcint::sampler::SamplerKind;
+///
+/// let r = integrate_pi(&Integrator::new(SamplerKind::Sobol, 1 << 14).seed(1)).unwrap();
+/// assert_eq!(r.replicates, 16);
+/// let (lo, hi) = r.estimate.interval(0.999);
+/// assert!(lo < std::f64::consts::PI && std::f64::consts::PI < hi);
+/// ```
+pub fn integrate_pi(integrator: &Integrator) -> Result<Integral, IntegrateError> {
+    let replicates = integrator.resolved_replicates()?;
+    let n = integrator.samples();
+    let unit = integrator.unit(replicates);
+    if unit == Unit::Samples && n < 2 {
+        return Err(IntegrateError::TooFewSamples);
     }
+    let counts = (0..replicates)
+        .map(|r| Ok(count_inside(&integrator.build_sampler(2, r)?)))
+        .collect::<Result<Vec<u64>, IntegrateError>>()?;
+    let units = match unit {
+        Unit::Replicates => counts.iter().map(|&k| 4.0 * k as f64 / n as f64).collect(),
+        _ => bernoulli_units(n, counts[0]),
+    };
+    Ok(Integral::from_units(units, unit, n, replicates, 0))
 }

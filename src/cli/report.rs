@@ -1,0 +1,89 @@
+//! The result object printed by `pi`, `integrate` and `merge`.
+
+use mcint::estimate::Integral;
+use serde::Serialize;
+
+/// One estimate as the CLI prints it; with `--json` exactly these keys.
+#[derive(Debug, Serialize)]
+pub struct Report {
+    pub estimate: f64,
+    /// NaN (printed as null) for deterministic designs.
+    pub std_error: Option<f64>,
+    pub ci_low: Option<f64>,
+    pub ci_high: Option<f64>,
+    /// Points per replicate.
+    pub samples: u64,
+    pub replicates: u32,
+    pub sampler: String,
+    pub seed: u64,
+    pub exact: Option<f64>,
+    pub abs_error: Option<f64>,
+    pub elapsed_s: f64,
+    /// Samples left out as non-finite (only with `--count-nonfinite`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonfinite: Option<u64>,
+}
+
+impl Report {
+    pub fn new(r: &Integral, sampler: &str, seed: u64, exact: Option<f64>, elapsed_s: f64) -> Self {
+        let e = r.estimate;
+        let finite = |x: f64| x.is_finite().then_some(x);
+        let (lo, hi) = if e.std_error.is_finite() {
+            e.interval(0.95)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        Report {
+            estimate: e.mean,
+            std_error: finite(e.std_error),
+            ci_low: finite(lo),
+            ci_high: finite(hi),
+            samples: r.samples,
+            replicates: r.replicates,
+            sampler: sampler.to_owned(),
+            seed,
+            exact,
+            abs_error: exact.map(|x| (e.mean - x).abs()),
+            elapsed_s,
+            nonfinite: (r.nonfinite > 0).then_some(r.nonfinite),
+        }
+    }
+
+    /// Prints the report: one JSON object, or aligned text.
+    pub fn print(&self, json: bool) -> Result<(), serde_json::Error> {
+        if json {
+            println!("{}", serde_json::to_string(self)?);
+            return Ok(());
+        }
+        let opt =
+            |x: Option<f64>, prec: usize| x.map_or("n/a".to_owned(), |v| format!("{v:.prec$}"));
+        let opt_e =
+            |x: Option<f64>| x.map_or("n/a (no error estimate)".to_owned(), |v| format!("{v:.3e}"));
+        println!("estimate   {:.10}", self.estimate);
+        println!("std error  {}", opt_e(self.std_error));
+        println!(
+            "95% CI     [{}, {}]",
+            opt(self.ci_low, 10),
+            opt(self.ci_high, 10)
+        );
+        if let Some(exact) = self.exact {
+            println!(
+                "exact      {exact:.10}  (abs error {})",
+                opt_e(self.abs_error)
+            );
+        }
+        println!(
+            "samples    {} × {} replicate{}",
+            self.samples,
+            self.replicates,
+            if self.replicates == 1 { "" } else { "s" }
+        );
+        println!("sampler    {}", self.sampler);
+        println!("seed       {}", self.seed);
+        if let Some(k) = self.nonfinite {
+            println!("nonfinite  {k} samples left out");
+        }
+        println!("seconds    {:.4}", self.elapsed_s);
+        Ok(())
+    }
+}

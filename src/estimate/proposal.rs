@@ -1,0 +1,364 @@
+//! Proposals for importance sampling: maps from the unit cube to the integration domain, each
+//! with its density.
+//!
+//! A proposal `T: [0,1)^m → D` with density `p` turns `∫_D f(x) dx` into an expectation over
+//! uniform `u`:
+//!
+//! ```text
+//! I = ∫_D f(x) dx = E_u[ f(T(u)) / p(T(u)) ],   F̂ = (1/n) Σᵢ f(xᵢ)/p(xᵢ),  xᵢ = T(uᵢ).
+//! ```
+//!
+//! Because `T` is applied to the sampler's points (inverse-CDF style), stratified and QMC designs
+//! stay stratified after the warp, and importance sampling composes with every sampler. The
+//! variance vanishes when `p ∝ |f|`.
+
+use statrs::distribution::{Beta, Cauchy, Continuous, ContinuousCDF, Exp, Normal};
+use std::fmt;
+
+/// A map `T` from `[0, 1)^dim_in()` to `R^dim()` with its density `p` (w.r.t. Lebesgue measure).
+pub trait Proposal: Send + Sync + fmt::Debug {
+    /// The dimension of the points `x` it produces.
+    fn dim(&self) -> usize;
+
+    /// The uniform coordinates one sample consumes (`dim()` unless the proposal also makes a
+    /// discrete choice, as a mixture does).
+    fn dim_in(&self) -> usize {
+        self.dim()
+    }
+
+    /// Writes `x = T(u)` into `x` and returns its density `p(x)`.
+    fn sample(&self, u: &[f64], x: &mut [f64]) -> f64;
+
+    /// The density `p(x)` at any point (0 outside the support).
+    fn pdf(&self, x: &[f64]) -> f64;
+}
+
+/// Why a domain or proposal is invalid.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ProposalError {
+    /// The bounds have different lengths, or none.
+    BoundsLength {
+        /// Length of the lower bounds.
+        lo: usize,
+        /// Length of the upper bounds.
+        hi: usize,
+    },
+    /// A bound is NaN or infinite.
+    NonFiniteBound {
+        /// The dimension.
+        dim: usize,
+    },
+    /// `lo ≥ hi` in some dimension.
+    EmptyInterval {
+        /// The dimension.
+        dim: usize,
+        /// Its lower bound.
+        lo: f64,
+        /// Its upper bound.
+        hi: f64,
+    },
+    /// A distribution's parameters are invalid.
+    BadParameter(String),
+    /// The truncation interval has (numerically) zero probability under the distribution.
+    NoMass {
+        /// The dimension.
+        dim: usize,
+    },
+    /// A mixture needs at least one component, weights > 0 and components of one dimension.
+    BadMixture(String),
+}
+
+impl fmt::Display for ProposalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ProposalError::BoundsLength { lo, hi } => write!(
+                f,
+                "the lower and upper bounds must have one entry per dimension (got {lo} and {hi})"
+            ),
+            ProposalError::NonFiniteBound { dim } => {
+                write!(f, "the bounds of dimension {dim} must be finite numbers")
+            }
+            ProposalError::EmptyInterval { dim, lo, hi } => write!(
+                f,
+                "dimension {dim} has lower bound {lo} ≥ upper bound {hi}; each needs lo < hi"
+            ),
+            ProposalError::BadParameter(s) => write!(f, "invalid proposal parameter: {s}"),
+            ProposalError::NoMass { dim } => write!(
+                f,
+                "the proposal of dimension {dim} puts no probability on its truncation interval"
+            ),
+            ProposalError::BadMixture(s) => write!(f, "invalid mixture: {s}"),
+        }
+    }
+}
+
+impl std::error::Error for ProposalError {}
+
+/// The uniform density on a box `[lo₁, hi₁) × … × [lo_d, hi_d)`: plain Monte Carlo on a box,
+/// `x = lo + (hi − lo) ⊙ u`, `p = 1/vol`.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{BoxDomain, Proposal};
+///
+/// let b = BoxDomain::new(vec![0.0, -1.0], vec![2.0, 1.0]).unwrap();
+/// let mut x = [0.0; 2];
+/// assert_eq!(b.sample(&[0.5, 0.5], &mut x), 0.25);
+/// assert_eq!(x, [1.0, 0.0]);
+/// assert!(BoxDomain::new(vec![1.0], vec![0.0]).is_err());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxDomain {
+    lo: Vec<f64>,
+    width: Vec<f64>,
+    volume: f64,
+}
+
+impl BoxDomain {
+    /// The box with lower corner `lo` and upper corner `hi`.
+    ///
+    /// # Errors
+    /// Bounds of different or zero length, non-finite bounds, or `lo ≥ hi` anywhere.
+    pub fn new(lo: Vec<f64>, hi: Vec<f64>) -> Result<Self, ProposalError> {
+        if lo.len() != hi.len() || lo.is_empty() {
+            return Err(ProposalError::BoundsLength {
+                lo: lo.len(),
+                hi: hi.len(),
+            });
+        }
+        for (dim, (&a, &b)) in lo.iter().zip(&hi).enumerate() {
+            if !a.is_finite() || !b.is_finite() {
+                return Err(ProposalError::NonFiniteBound { dim });
+            }
+            if a >= b {
+                return Err(ProposalError::EmptyInterval { dim, lo: a, hi: b });
+            }
+        }
+        let width: Vec<f64> = lo.iter().zip(&hi).map(|(a, b)| b - a).collect();
+        Ok(BoxDomain {
+            volume: width.iter().product(),
+            lo,
+            width,
+        })
+    }
+
+    /// The unit cube `[0, 1)^dim` (`dim ≥ 1`).
+    pub fn unit(dim: usize) -> Result<Self, ProposalError> {
+        BoxDomain::new(vec![0.0; dim], vec![1.0; dim])
+    }
+
+    /// The volume `Π (hiᵢ − loᵢ)`.
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+}
+
+impl Proposal for BoxDomain {
+    fn dim(&self) -> usize {
+        self.lo.len()
+    }
+
+    #[inline]
+    fn sample(&self, u: &[f64], x: &mut [f64]) -> f64 {
+        for ((x, &u), (&lo, &w)) in x.iter_mut().zip(u).zip(self.lo.iter().zip(&self.width)) {
+            *x = lo + w * u;
+        }
+        1.0 / self.volume
+    }
+
+    fn pdf(&self, x: &[f64]) -> f64 {
+        let inside = x
+            .iter()
+            .zip(self.lo.iter().zip(&self.width))
+            .all(|(&x, (&lo, &w))| x >= lo && x < lo + w);
+        if inside { 1.0 / self.volume } else { 0.0 }
+    }
+}
+
+/// A 1-D family for product proposals, by its statrs distribution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Family {
+    /// Normal with `mean` and standard deviation `std_dev`.
+    Normal {
+        /// The mean.
+        mean: f64,
+        /// The standard deviation.
+        std_dev: f64,
+    },
+    /// Exponential with `rate`, on `[0, ∞)`.
+    Exponential {
+        /// The rate λ.
+        rate: f64,
+    },
+    /// Beta with shapes `alpha`, `beta`, on `[0, 1]`.
+    Beta {
+        /// The first shape α.
+        alpha: f64,
+        /// The second shape β.
+        beta: f64,
+    },
+    /// Cauchy with `location` and `scale`.
+    Cauchy {
+        /// The location.
+        location: f64,
+        /// The scale.
+        scale: f64,
+    },
+}
+
+/// The statrs distribution behind a [`Family`].
+#[derive(Clone, Copy, Debug)]
+enum Dist {
+    Normal(Normal),
+    Exponential(Exp),
+    Beta(Beta),
+    Cauchy(Cauchy),
+}
+
+impl Dist {
+    fn new(f: Family) -> Result<Self, ProposalError> {
+        let bad = |e: &dyn fmt::Display| ProposalError::BadParameter(format!("{f:?}: {e}"));
+        Ok(match f {
+            Family::Normal { mean, std_dev } => {
+                Dist::Normal(Normal::new(mean, std_dev).map_err(|e| bad(&e))?)
+            }
+            Family::Exponential { rate } => Dist::Exponential(Exp::new(rate).map_err(|e| bad(&e))?),
+            Family::Beta { alpha, beta } => {
+                Dist::Beta(Beta::new(alpha, beta).map_err(|e| bad(&e))?)
+            }
+            Family::Cauchy { location, scale } => {
+                Dist::Cauchy(Cauchy::new(location, scale).map_err(|e| bad(&e))?)
+            }
+        })
+    }
+
+    fn cdf(&self, x: f64) -> f64 {
+        match self {
+            Dist::Normal(d) => d.cdf(x),
+            Dist::Exponential(d) => d.cdf(x),
+            Dist::Beta(d) => d.cdf(x),
+            Dist::Cauchy(d) => d.cdf(x),
+        }
+    }
+
+    fn inverse_cdf(&self, p: f64) -> f64 {
+        match self {
+            Dist::Normal(d) => d.inverse_cdf(p),
+            Dist::Exponential(d) => d.inverse_cdf(p),
+            Dist::Beta(d) => d.inverse_cdf(p),
+            Dist::Cauchy(d) => d.inverse_cdf(p),
+        }
+    }
+
+    fn pdf(&self, x: f64) -> f64 {
+        match self {
+            Dist::Normal(d) => d.pdf(x),
+            Dist::Exponential(d) => d.pdf(x),
+            Dist::Beta(d) => d.pdf(x),
+            Dist::Cauchy(d) => d.pdf(x),
+        }
+    }
+}
+
+/// One factor of a [`ProductProposal`]: a family truncated to `[lo, hi]`.
+#[derive(Clone, Copy, Debug)]
+struct Truncated {
+    dist: Dist,
+    lo: f64,
+    hi: f64,
+    cdf_lo: f64,
+    mass: f64,
+}
+
+/// A product of independent 1-D proposals, each a statrs family truncated to an interval, sampled
+/// by inverse CDF:
+///
+/// ```text
+/// xⱼ = F⁻¹(F(aⱼ) + uⱼ (F(bⱼ) − F(aⱼ))),   p(x) = Πⱼ fⱼ(xⱼ) / (Fⱼ(bⱼ) − Fⱼ(aⱼ)).
+/// ```
+///
+/// Infinite truncation bounds are allowed (no truncation). Monotone in each `uⱼ`, so
+/// stratification survives the warp.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{Family, ProductProposal, Proposal};
+///
+/// let n = Family::Normal { mean: 0.5, std_dev: 0.1 };
+/// let p = ProductProposal::new(&[(n, 0.0, 1.0)]).unwrap();
+/// let mut x = [0.0];
+/// let density = p.sample(&[0.5], &mut x);
+/// assert!((x[0] - 0.5).abs() < 1e-12);
+/// assert!((density - p.pdf(&x)).abs() < 1e-12);
+/// ```
+#[derive(Clone, Debug)]
+pub struct ProductProposal {
+    factors: Vec<Truncated>,
+}
+
+impl ProductProposal {
+    /// One `(family, lo, hi)` per dimension.
+    ///
+    /// # Errors
+    /// Invalid family parameters, `lo ≥ hi`, NaN bounds, or an interval without mass.
+    pub fn new(factors: &[(Family, f64, f64)]) -> Result<Self, ProposalError> {
+        if factors.is_empty() {
+            return Err(ProposalError::BoundsLength { lo: 0, hi: 0 });
+        }
+        let factors = factors
+            .iter()
+            .enumerate()
+            .map(|(dim, &(family, lo, hi))| {
+                if lo.is_nan() || hi.is_nan() {
+                    return Err(ProposalError::NonFiniteBound { dim });
+                }
+                if lo >= hi {
+                    return Err(ProposalError::EmptyInterval { dim, lo, hi });
+                }
+                let dist = Dist::new(family)?;
+                let cdf_lo = dist.cdf(lo);
+                let mass = dist.cdf(hi) - cdf_lo;
+                if mass.is_nan() || mass <= 0.0 {
+                    return Err(ProposalError::NoMass { dim });
+                }
+                Ok(Truncated {
+                    dist,
+                    lo,
+                    hi,
+                    cdf_lo,
+                    mass,
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(ProductProposal { factors })
+    }
+}
+
+impl Proposal for ProductProposal {
+    fn dim(&self) -> usize {
+        self.factors.len()
+    }
+
+    fn sample(&self, u: &[f64], x: &mut [f64]) -> f64 {
+        let mut density = 1.0;
+        for ((x, &u), t) in x.iter_mut().zip(u).zip(&self.factors) {
+            *x = t.dist.inverse_cdf(t.cdf_lo + u * t.mass).clamp(t.lo, t.hi);
+            density *= t.dist.pdf(*x) / t.mass;
+        }
+        density
+    }
+
+    fn pdf(&self, x: &[f64]) -> f64 {
+        x.iter()
+            .zip(&self.factors)
+            .map(|(&x, t)| {
+                if x < t.lo || x > t.hi {
+                    0.0
+                } else {
+                    t.dist.pdf(x) / t.mass
+                }
+            })
+            .product()
+    }
+}

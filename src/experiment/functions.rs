@@ -1,0 +1,357 @@
+//! Test integrands on `[0, 1]^d` with closed-form integrals: the six Genz (1984) families and
+//! the Keister (1996) function.
+//!
+//! | family | `f(x)` | exact `∫_{[0,1]^d} f` |
+//! |---|---|---|
+//! | oscillatory | `cos(2πu₁ + Σ aᵢxᵢ)` | `Re[e^{i2πu₁} Πᵢ (e^{iaᵢ} − 1)/(iaᵢ)]` |
+//! | product peak | `Πᵢ (aᵢ⁻² + (xᵢ − uᵢ)²)⁻¹` | `Πᵢ aᵢ [atan(aᵢ(1 − uᵢ)) + atan(aᵢuᵢ)]` |
+//! | corner peak | `(1 + Σ aᵢxᵢ)^−(d+1)` | `(1/(d! Πaᵢ)) Σ_{S⊆{1..d}} (−1)^{|S|} / (1 + Σ_{i∈S} aᵢ)` |
+//! | gaussian | `exp(−Σ aᵢ²(xᵢ − uᵢ)²)` | `Πᵢ (√π/(2aᵢ)) [erf(aᵢ(1 − uᵢ)) + erf(aᵢuᵢ)]` |
+//! | continuous | `exp(−Σ aᵢ|xᵢ − uᵢ|)` | `Πᵢ (2 − e^{−aᵢuᵢ} − e^{−aᵢ(1−uᵢ)})/aᵢ` |
+//! | discontinuous | `0 if x₁ > u₁ or x₂ > u₂, else exp(Σ aᵢxᵢ)` | `Πᵢ (e^{aᵢcᵢ} − 1)/aᵢ`, `cᵢ = uᵢ` for `i ≤ 2`, else 1 |
+//! | keister | `π^{d/2} cos(‖y‖)`, `yᵢ = Φ⁻¹(xᵢ)/√2` | `(2π^{d/2}/Γ(d/2)) ∫₀^∞ cos(r) e^{−r²} r^{d−1} dr` |
+//!
+//! The Keister function is `∫_{R^d} cos(‖t‖) e^{−‖t‖²} dt` moved to the unit cube by the normal
+//! quantile; its exact value is a 1-D radial integral, evaluated here by Gauss–Legendre
+//! quadrature to about 1e-14 (d = 9: −71.63323428022508, which Keister printed as
+//! −71.633234291).
+
+use statrs::distribution::{ContinuousCDF, Normal};
+use statrs::function::erf::erf;
+use statrs::function::gamma::gamma;
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+/// The families, by CLI name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Family {
+    /// `cos(2πu₁ + Σ aᵢxᵢ)`.
+    Oscillatory,
+    /// `Π (aᵢ⁻² + (xᵢ − uᵢ)²)⁻¹`.
+    ProductPeak,
+    /// `(1 + Σ aᵢxᵢ)^−(d+1)`.
+    CornerPeak,
+    /// `exp(−Σ aᵢ²(xᵢ − uᵢ)²)`.
+    Gaussian,
+    /// `exp(−Σ aᵢ|xᵢ − uᵢ|)`.
+    Continuous,
+    /// `exp(Σ aᵢxᵢ)` below `(u₁, u₂)`, else 0.
+    Discontinuous,
+    /// Keister's `π^{d/2} cos(‖Φ⁻¹(x)‖/√2)`.
+    Keister,
+}
+
+impl Family {
+    /// Every family.
+    pub const ALL: [Family; 7] = [
+        Family::Oscillatory,
+        Family::ProductPeak,
+        Family::CornerPeak,
+        Family::Gaussian,
+        Family::Continuous,
+        Family::Discontinuous,
+        Family::Keister,
+    ];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Oscillatory => "oscillatory",
+            Family::ProductPeak => "product-peak",
+            Family::CornerPeak => "corner-peak",
+            Family::Gaussian => "gaussian",
+            Family::Continuous => "continuous",
+            Family::Discontinuous => "discontinuous",
+            Family::Keister => "keister",
+        }
+    }
+
+    /// The default `a` (per dimension) when none is given: moderately hard instances.
+    pub fn default_a(self) -> f64 {
+        match self {
+            Family::Oscillatory => 1.0,
+            Family::ProductPeak => 5.0,
+            Family::CornerPeak => 1.0,
+            Family::Gaussian => 3.0,
+            Family::Continuous => 2.0,
+            Family::Discontinuous => 1.0,
+            Family::Keister => 0.0,
+        }
+    }
+}
+
+impl fmt::Display for Family {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Family {
+    type Err = FunctionError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Family::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| FunctionError::UnknownFamily(s.to_owned()))
+    }
+}
+
+/// Why a test function could not be built.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum FunctionError {
+    /// An unknown family name.
+    UnknownFamily(String),
+    /// Dimension 0.
+    ZeroDimension,
+    /// `a` or `u` has neither 1 nor `d` entries.
+    ParameterLength {
+        /// `"a"` or `"u"`.
+        name: &'static str,
+        /// Entries given.
+        got: usize,
+        /// The dimension.
+        dim: usize,
+    },
+    /// A parameter outside its range.
+    BadParameter(String),
+}
+
+impl fmt::Display for FunctionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FunctionError::UnknownFamily(s) => write!(
+                f,
+                "unknown function '{s}'; expected one of {}",
+                Family::ALL.map(Family::name).join(", ")
+            ),
+            FunctionError::ZeroDimension => f.write_str("the dimension must be at least 1"),
+            FunctionError::ParameterLength { name, got, dim } => write!(
+                f,
+                "--{name} needs 1 value (used in every dimension) or {dim}, got {got}"
+            ),
+            FunctionError::BadParameter(s) => f.write_str(s),
+        }
+    }
+}
+
+impl std::error::Error for FunctionError {}
+
+/// A test function: a family with its parameters `a` and `u`, of known integral.
+///
+/// # Example
+/// ```
+/// use mcint::experiment::functions::{Family, TestFunction};
+///
+/// let g = TestFunction::new(Family::Gaussian, 2, &[3.0], &[0.5]).unwrap();
+/// let exact = g.exact().unwrap();
+/// assert!((g.eval(&[0.5, 0.5]) - 1.0).abs() < 1e-15);
+/// assert!(exact > 0.0 && exact < 1.0);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestFunction {
+    family: Family,
+    a: Vec<f64>,
+    u: Vec<f64>,
+    /// π^{d/2} for Keister.
+    scale: f64,
+}
+
+/// `v` with one entry per dimension: a single value is repeated.
+fn per_dim(name: &'static str, v: &[f64], dim: usize) -> Result<Vec<f64>, FunctionError> {
+    match v.len() {
+        1 => Ok(vec![v[0]; dim]),
+        n if n == dim => Ok(v.to_vec()),
+        got => Err(FunctionError::ParameterLength { name, got, dim }),
+    }
+}
+
+impl TestFunction {
+    /// `family` in `dim` dimensions with parameters `a` and `u` (each 1 value or `dim` values).
+    ///
+    /// # Errors
+    /// Dimension 0, parameter lists of the wrong length, non-finite parameters, `u` outside
+    /// `[0, 1]`, or `a ≤ 0` where the family needs `a > 0` (product peak, corner peak,
+    /// gaussian, continuous).
+    pub fn new(family: Family, dim: usize, a: &[f64], u: &[f64]) -> Result<Self, FunctionError> {
+        if dim == 0 {
+            return Err(FunctionError::ZeroDimension);
+        }
+        let a = per_dim("a", a, dim)?;
+        let u = per_dim("u", u, dim)?;
+        if a.iter().chain(&u).any(|x| !x.is_finite()) {
+            return Err(FunctionError::BadParameter("a and u must be finite".into()));
+        }
+        if u.iter().any(|&x| !(0.0..=1.0).contains(&x)) {
+            return Err(FunctionError::BadParameter(
+                "u must lie in [0, 1] in every dimension".into(),
+            ));
+        }
+        let positive = matches!(
+            family,
+            Family::ProductPeak | Family::CornerPeak | Family::Gaussian | Family::Continuous
+        );
+        if positive && a.iter().any(|&x| x <= 0.0) {
+            return Err(FunctionError::BadParameter(format!(
+                "the {family} family needs a > 0 in every dimension"
+            )));
+        }
+        Ok(TestFunction {
+            family,
+            a,
+            u,
+            scale: PI.powf(dim as f64 / 2.0),
+        })
+    }
+
+    /// The family.
+    pub fn family(&self) -> Family {
+        self.family
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> usize {
+        self.a.len()
+    }
+
+    /// `f(x)` for `x ∈ [0, 1]^d`.
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        let (a, u) = (&self.a, &self.u);
+        let dot = || x.iter().zip(a).map(|(x, a)| x * a).sum::<f64>();
+        match self.family {
+            Family::Oscillatory => (2.0 * PI * u[0] + dot()).cos(),
+            Family::ProductPeak => x
+                .iter()
+                .zip(a.iter().zip(u))
+                .map(|(&x, (&a, &u))| 1.0 / (a.powi(-2) + (x - u).powi(2)))
+                .product(),
+            Family::CornerPeak => (1.0 + dot()).powi(-(x.len() as i32 + 1)),
+            Family::Gaussian => (-x
+                .iter()
+                .zip(a.iter().zip(u))
+                .map(|(&x, (&a, &u))| a * a * (x - u).powi(2))
+                .sum::<f64>())
+            .exp(),
+            Family::Continuous => (-x
+                .iter()
+                .zip(a.iter().zip(u))
+                .map(|(&x, (&a, &u))| a * (x - u).abs())
+                .sum::<f64>())
+            .exp(),
+            Family::Discontinuous => {
+                if x[0] > u[0] || (x.len() > 1 && x[1] > u[1]) {
+                    0.0
+                } else {
+                    dot().exp()
+                }
+            }
+            Family::Keister => {
+                let n = Normal::standard();
+                let r2: f64 = x
+                    .iter()
+                    .map(|&x| {
+                        let y = n.inverse_cdf(x) * std::f64::consts::FRAC_1_SQRT_2;
+                        y * y
+                    })
+                    .sum();
+                self.scale * r2.sqrt().cos()
+            }
+        }
+    }
+
+    /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions,
+    /// where the `2^d`-term alternating sum loses its precision.
+    pub fn exact(&self) -> Option<f64> {
+        let (a, u) = (&self.a, &self.u);
+        let d = self.dim();
+        let per = |g: &dyn Fn(f64, f64) -> f64| a.iter().zip(u).map(|(&a, &u)| g(a, u)).product();
+        Some(match self.family {
+            Family::Oscillatory => {
+                // Re[e^{iθ} Π (e^{ia} − 1)/(ia)], with (e^{ia} − 1)/(ia) = (sin a + i(1 − cos a))/a.
+                let (mut re, mut im) = ((2.0 * PI * u[0]).cos(), (2.0 * PI * u[0]).sin());
+                for &a in a {
+                    let (fr, fi) = if a == 0.0 {
+                        (1.0, 0.0)
+                    } else {
+                        (a.sin() / a, (1.0 - a.cos()) / a)
+                    };
+                    (re, im) = (re * fr - im * fi, re * fi + im * fr);
+                }
+                re
+            }
+            Family::ProductPeak => per(&|a, u| a * ((a * (1.0 - u)).atan() + (a * u).atan())),
+            Family::CornerPeak => {
+                if d > 20 {
+                    return None;
+                }
+                let mut sum = 0.0;
+                for s in 0u32..1 << d {
+                    let sub: f64 = (0..d).filter(|&i| s >> i & 1 == 1).map(|i| a[i]).sum();
+                    let sign = if s.count_ones() % 2 == 0 { 1.0 } else { -1.0 };
+                    sum += sign / (1.0 + sub);
+                }
+                let factorial: f64 = (1..=d).map(|k| k as f64).product();
+                sum / (factorial * a.iter().product::<f64>())
+            }
+            Family::Gaussian => {
+                per(&|a, u| PI.sqrt() / (2.0 * a) * (erf(a * (1.0 - u)) + erf(a * u)))
+            }
+            Family::Continuous => per(&|a, u| (2.0 - (-a * u).exp() - (-a * (1.0 - u)).exp()) / a),
+            Family::Discontinuous => a
+                .iter()
+                .enumerate()
+                .map(|(i, &a)| {
+                    let c = if i < 2 { u[i] } else { 1.0 };
+                    if a == 0.0 { c } else { (a * c).exp_m1() / a }
+                })
+                .product(),
+            Family::Keister => keister_exact(d),
+        })
+    }
+}
+
+/// `(2π^{d/2}/Γ(d/2)) ∫₀^∞ cos(r) e^{−r²} r^{d−1} dr` by composite Gauss–Legendre on [0, 12]
+/// (the integrand is below e^{-140} beyond).
+fn keister_exact(d: usize) -> f64 {
+    let (nodes, weights) = gauss_legendre(32);
+    let panels = 48;
+    let h = 12.0 / panels as f64;
+    let mut radial = 0.0;
+    for p in 0..panels {
+        let mid = (p as f64 + 0.5) * h;
+        for (&t, &w) in nodes.iter().zip(&weights) {
+            let r = mid + 0.5 * h * t;
+            radial += 0.5 * h * w * r.cos() * (-r * r).exp() * r.powi(d as i32 - 1);
+        }
+    }
+    2.0 * PI.powf(d as f64 / 2.0) / gamma(d as f64 / 2.0) * radial
+}
+
+/// Nodes and weights of the `n`-point Gauss–Legendre rule on [−1, 1] (Newton on `P_n`).
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut nodes = vec![0.0; n];
+    let mut weights = vec![0.0; n];
+    for i in 0..n {
+        let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            // P_n(x) and P_n'(x) by the three-term recurrence.
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                (p0, p1) = (p1, p2);
+            }
+            dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+            let step = p1 / dp;
+            x -= step;
+            if step.abs() < 1e-16 {
+                break;
+            }
+        }
+        nodes[i] = x;
+        weights[i] = 2.0 / ((1.0 - x * x) * dp * dp);
+    }
+    (nodes, weights)
+}

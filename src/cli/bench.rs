@@ -4,6 +4,8 @@
 //! runs to see what their machine does.
 
 use super::CliResult;
+use mcint::estimate::{BoxDomain, Integrator};
+use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
 use mcint::sampler::{Sampler, SamplerKind};
 use serde::Serialize;
@@ -58,6 +60,89 @@ fn design_size(kind: SamplerKind, dim: usize) -> u64 {
     m.pow(dim as u32)
 }
 
+/// `integrate` on the 8-D Genz Gaussian (1 and all threads), and its per-sample overhead: a
+/// trivial integrand through `integrate` against a hand-written fill-and-sum loop over the same
+/// Sobol points.
+fn integrate_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
+    let n = 1u64 << 16;
+    let genz = TestFunction::new(Family::Gaussian, 8, &[3.0], &[0.5])?;
+    let cube = BoxDomain::unit(8)?;
+    let sobol = Integrator::new(SamplerKind::Sobol, n).replicates(16);
+    let evals = (n * 16) as f64;
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let secs = pool.install(|| {
+            best_of(|| {
+                black_box(
+                    sobol
+                        .integrate(|x| genz.eval(x), &cube)
+                        .map(|r| r.estimate.mean)
+                        .ok(),
+                );
+            })
+        });
+        rows.push(row(
+            "integrate-gaussian",
+            "sobol",
+            8,
+            threads,
+            secs * 1e9 / evals,
+        ));
+        if all == 1 {
+            break;
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let one = Integrator::new(SamplerKind::Sobol, 1 << 20).replicates(2);
+    let secs = pool.install(|| {
+        best_of(|| {
+            black_box(one.integrate(|x| x[0], &cube).map(|r| r.estimate.mean).ok());
+        })
+    });
+    rows.push(row(
+        "integrate-trivial",
+        "sobol",
+        8,
+        1,
+        secs * 1e9 / (2.0 * (1u64 << 20) as f64),
+    ));
+    let samplers = [one.build_sampler(8, 0)?, one.build_sampler(8, 1)?];
+    let mut buf = vec![0.0; 256 * 8];
+    let secs = best_of(|| {
+        for s in &samplers {
+            let (mut sum, mut sum2) = (0.0, 0.0);
+            for start in (0..1u64 << 20).step_by(256) {
+                s.fill(start, &mut buf);
+                for p in buf.chunks_exact(8) {
+                    sum += p[0];
+                    sum2 += p[0] * p[0];
+                }
+            }
+            black_box((sum, sum2));
+        }
+    });
+    rows.push(row(
+        "hand-loop-trivial",
+        "sobol",
+        8,
+        1,
+        secs * 1e9 / (2.0 * (1u64 << 20) as f64),
+    ));
+    Ok(())
+}
+
+fn row(workload: &str, sampler: &str, dim: usize, threads: usize, ns_per_unit: f64) -> Row {
+    Row {
+        workload: workload.into(),
+        sampler: sampler.into(),
+        dim,
+        threads,
+        ns_per_unit,
+    }
+}
+
 pub fn run(args: Args, quiet: bool) -> CliResult {
     let mut rows = Vec::new();
     for dim in [2usize, 16] {
@@ -109,6 +194,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             break;
         }
     }
+    integrate_rows(&mut rows, all)?;
     if !quiet && !args.json {
         eprintln!();
     }
@@ -125,7 +211,9 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
                 r.workload, r.sampler, r.dim, r.threads, r.ns_per_unit
             );
         }
-        println!("(points: ns per point per dimension; pi: ns per sample)");
+        println!(
+            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation)"
+        );
     }
     Ok(())
 }

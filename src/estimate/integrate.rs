@@ -392,9 +392,10 @@ impl Integrator {
     ///
     /// # Errors
     /// See [`IntegrateError`].
-    pub fn integrate<F>(&self, f: F, proposal: &dyn Proposal) -> Result<Integral, IntegrateError>
+    pub fn integrate<F, P>(&self, f: F, proposal: &P) -> Result<Integral, IntegrateError>
     where
         F: Fn(&[f64]) -> f64 + Sync,
+        P: Proposal + ?Sized,
     {
         let est = Weighted {
             f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
@@ -409,14 +410,15 @@ impl Integrator {
     ///
     /// # Errors
     /// See [`IntegrateError`].
-    pub fn integrate_vec<F>(
+    pub fn integrate_vec<F, P>(
         &self,
         f: F,
         outputs: usize,
-        proposal: &dyn Proposal,
+        proposal: &P,
     ) -> Result<Vec<Integral>, IntegrateError>
     where
         F: Fn(&[f64], &mut [f64]) + Sync,
+        P: Proposal + ?Sized,
     {
         self.run(&Weighted {
             f,
@@ -432,13 +434,10 @@ impl Integrator {
     ///
     /// # Errors
     /// See [`IntegrateError`].
-    pub fn integrate_antithetic<F>(
-        &self,
-        f: F,
-        proposal: &dyn Proposal,
-    ) -> Result<Integral, IntegrateError>
+    pub fn integrate_antithetic<F, P>(&self, f: F, proposal: &P) -> Result<Integral, IntegrateError>
     where
         F: Fn(&[f64]) -> f64 + Sync,
+        P: Proposal + ?Sized,
     {
         let inner = Weighted {
             f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
@@ -460,16 +459,17 @@ impl Integrator {
     ///
     /// # Errors
     /// See [`IntegrateError`]; also too few units (3) to fit β.
-    pub fn integrate_control_variate<F, G>(
+    pub fn integrate_control_variate<F, G, P>(
         &self,
         f: F,
         g: G,
         g_integral: f64,
-        proposal: &dyn Proposal,
+        proposal: &P,
     ) -> Result<ControlVariate, IntegrateError>
     where
         F: Fn(&[f64]) -> f64 + Sync,
         G: Fn(&[f64]) -> f64 + Sync,
+        P: Proposal + ?Sized,
     {
         // Outputs f, g and f + g: Cov(f, g) = (Var(f + g) − Var f − Var g)/2 from three
         // running variances, with no separate co-moment accumulator.
@@ -550,6 +550,10 @@ impl Integrator {
 }
 
 /// Evaluates points `start..end` of `sampler`: per-output accumulators and the non-finite count.
+///
+/// Values are gathered per block of [`BLOCK`] points (output-major), summarized exactly by two
+/// passes ([`MeanVar::from_slice`]) and merged into the chunk's accumulators: no division and no
+/// allocation per sample.
 fn run_chunk(
     est: &impl PointEstimator,
     sampler: &impl Sampler,
@@ -561,6 +565,7 @@ fn run_chunk(
     let k = est.outputs();
     let mut acc = vec![MeanVar::new(); k];
     let mut points = vec![0.0; BLOCK * dim];
+    let mut values = vec![0.0; BLOCK * k];
     let mut scratch = vec![0.0; est.scratch_len()];
     let mut out = vec![0.0; k];
     let mut bad = 0u64;
@@ -569,12 +574,14 @@ fn run_chunk(
         let m = (BLOCK as u64).min(end - i) as usize;
         let pts = &mut points[..m * dim];
         sampler.fill(i, pts);
+        let mut kept = 0;
         for u in pts.chunks_exact(dim) {
             match est.eval(u, &mut scratch, &mut out) {
                 Ok(()) => {
-                    for (a, &v) in acc.iter_mut().zip(&out) {
-                        a.push(v);
+                    for (j, &v) in out.iter().enumerate() {
+                        values[j * BLOCK + kept] = v;
                     }
+                    kept += 1;
                 }
                 Err(BadSample::NonFinite(_)) if policy == NonFinitePolicy::Count => bad += 1,
                 Err(e) => {
@@ -586,19 +593,22 @@ fn run_chunk(
                 }
             }
         }
+        for (j, a) in acc.iter_mut().enumerate() {
+            a.merge(&MeanVar::from_slice(&values[j * BLOCK..j * BLOCK + kept]));
+        }
         i += m as u64;
     }
     Ok((acc, bad))
 }
 
 /// `g(u) = f(T(u)) / p(T(u))` for a proposal `T` with density `p`.
-struct Weighted<'a, F> {
+struct Weighted<'a, F, P: ?Sized> {
     f: F,
     outputs: usize,
-    proposal: &'a dyn Proposal,
+    proposal: &'a P,
 }
 
-impl<F: Fn(&[f64], &mut [f64]) + Sync> PointEstimator for Weighted<'_, F> {
+impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for Weighted<'_, F, P> {
     fn dim(&self) -> usize {
         self.proposal.dim_in()
     }

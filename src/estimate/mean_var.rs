@@ -53,6 +53,25 @@ impl MeanVar {
         MeanVar { count, mean, m2 }
     }
 
+    /// The accumulator of a slice, by two passes: the mean first, then `M₂ = Σ (xᵢ − x̄)²`.
+    ///
+    /// The most accurate way to summarize values that are all at hand, and much faster than
+    /// `push` per value (no division in the loop, and it vectorizes): the integrator summarizes
+    /// each block of samples this way and merges the blocks.
+    pub fn from_slice(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return MeanVar::new();
+        }
+        let n = values.len();
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let m2 = values.iter().map(|&x| (x - mean) * (x - mean)).sum();
+        MeanVar {
+            count: n as u64,
+            mean,
+            m2,
+        }
+    }
+
     /// Adds one value.
     #[inline]
     pub fn push(&mut self, x: f64) {

@@ -113,6 +113,8 @@ pub struct BoxDomain {
     lo: Vec<f64>,
     width: Vec<f64>,
     volume: f64,
+    /// `1/volume`, the density, kept so that sampling does not divide.
+    density: f64,
 }
 
 impl BoxDomain {
@@ -136,8 +138,10 @@ impl BoxDomain {
             }
         }
         let width: Vec<f64> = lo.iter().zip(&hi).map(|(a, b)| b - a).collect();
+        let volume: f64 = width.iter().product();
         Ok(BoxDomain {
-            volume: width.iter().product(),
+            volume,
+            density: 1.0 / volume,
             lo,
             width,
         })
@@ -164,7 +168,7 @@ impl Proposal for BoxDomain {
         for ((x, &u), (&lo, &w)) in x.iter_mut().zip(u).zip(self.lo.iter().zip(&self.width)) {
             *x = lo + w * u;
         }
-        1.0 / self.volume
+        self.density
     }
 
     fn pdf(&self, x: &[f64]) -> f64 {
@@ -172,7 +176,7 @@ impl Proposal for BoxDomain {
             .iter()
             .zip(self.lo.iter().zip(&self.width))
             .all(|(&x, (&lo, &w))| x >= lo && x < lo + w);
-        if inside { 1.0 / self.volume } else { 0.0 }
+        if inside { self.density } else { 0.0 }
     }
 }
 

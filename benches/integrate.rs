@@ -1,0 +1,68 @@
+//! The integrator: evaluations per second on the 8-D Genz Gaussian (1 thread and all), and the
+//! per-sample overhead of `Integrator::integrate` on a trivial integrand against a hand-written
+//! fill-and-sum loop over the same scrambled Sobol points.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mcint::estimate::{BoxDomain, Integrator};
+use mcint::experiment::functions::{Family, TestFunction};
+use mcint::sampler::{Sampler, SamplerKind};
+use std::hint::black_box;
+
+const N: u64 = 1 << 16;
+
+fn genz(c: &mut Criterion) {
+    let f = TestFunction::new(Family::Gaussian, 8, &[3.0], &[0.5]).unwrap();
+    let cube = BoxDomain::unit(8).unwrap();
+    let sobol = Integrator::new(SamplerKind::Sobol, N).replicates(2);
+    let mut group = c.benchmark_group("integrate_genz_gaussian_d8");
+    group.throughput(Throughput::Elements(2 * N));
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
+            b.iter(|| pool.install(|| black_box(sobol.integrate(|x| f.eval(x), &cube).unwrap())))
+        });
+    }
+    group.finish();
+}
+
+fn overhead(c: &mut Criterion) {
+    let cube = BoxDomain::unit(8).unwrap();
+    let sobol = Integrator::new(SamplerKind::Sobol, N).replicates(2);
+    let samplers = [
+        sobol.build_sampler(8, 0).unwrap(),
+        sobol.build_sampler(8, 1).unwrap(),
+    ];
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut group = c.benchmark_group("overhead_trivial_d8");
+    group.throughput(Throughput::Elements(2 * N));
+    group.bench_function("integrate", |b| {
+        b.iter(|| pool.install(|| black_box(sobol.integrate(|x| x[0], &cube).unwrap())))
+    });
+    group.bench_function("hand_loop", |b| {
+        let mut buf = vec![0.0; 256 * 8];
+        b.iter(|| {
+            for s in &samplers {
+                let (mut sum, mut sum2) = (0.0, 0.0);
+                for start in (0..N).step_by(256) {
+                    s.fill(start, &mut buf);
+                    for p in buf.chunks_exact(8) {
+                        sum += p[0];
+                        sum2 += p[0] * p[0];
+                    }
+                }
+                black_box((sum, sum2));
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, genz, overhead);
+criterion_main!(benches);

@@ -35,6 +35,7 @@ pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;
 pub mod sampler;
+pub mod warp;
 
 // The README's examples are compiled and run as doctests.
 #[cfg(doctest)]

@@ -34,6 +34,7 @@
 pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;
+pub mod light;
 pub mod sampler;
 pub mod warp;
 

@@ -458,3 +458,50 @@ fn merged_parts_equal_their_combined_evidence() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn irradiance_reports_the_closed_form_when_one_applies() {
+    let run = |args: &[&str]| -> serde_json::Value {
+        let o = mcint(args, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let disk = run(&[
+        "irradiance",
+        "--light",
+        "disk",
+        "--center",
+        "0,0,2",
+        "--radius",
+        "1",
+        "--strategy",
+        "light",
+        "--json",
+    ]);
+    let exact = std::f64::consts::PI / 5.0;
+    assert!((disk["exact"].as_f64().unwrap() - exact).abs() < 1e-12);
+    assert!((disk["estimate"].as_f64().unwrap() - exact).abs() < 1e-3);
+    for key in [
+        "std_error",
+        "ci_low",
+        "ci_high",
+        "samples",
+        "replicates",
+        "sampler",
+        "seed",
+        "abs_error",
+        "elapsed_s",
+    ] {
+        assert!(disk.get(key).is_some(), "missing {key}");
+    }
+    // A disk seen off-axis has no closed form here: exact is null.
+    let off = run(&[
+        "irradiance",
+        "--light",
+        "disk",
+        "--center",
+        "1,0,2",
+        "--json",
+    ]);
+    assert!(off["exact"].is_null() && off["abs_error"].is_null());
+}

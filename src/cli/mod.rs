@@ -3,6 +3,7 @@
 mod bench;
 mod demo;
 mod integrate;
+mod irradiance;
 mod merge;
 mod pi;
 mod points;
@@ -39,6 +40,8 @@ enum Command {
     Pi(pi::Args),
     /// Integrate a test function with a closed-form answer over the unit cube.
     Integrate(integrate::Args),
+    /// Irradiance E(p, n) = ∫ L cos θ dω from one light, by a sampling strategy.
+    Irradiance(irradiance::Args),
     /// Combine partial results written by `integrate --state-out`.
     Merge(merge::Args),
     /// The tour: every sampler on π, written under an output folder.
@@ -95,6 +98,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Pi(a) => pi::run(a),
         Command::Integrate(a) => integrate::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Irradiance(a) => irradiance::run(a),
         Command::Demo(a) => demo::run(a, cli.quiet),
         Command::Bench(a) => bench::run(a, cli.quiet),
     }

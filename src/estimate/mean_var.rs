@@ -53,7 +53,15 @@ impl MeanVar {
         MeanVar { count, mean, m2 }
     }
 
-    /// The accumulator of a slice, by two passes: the mean first, then `M₂ = Σ (xᵢ − x̄)²`.
+    /// The accumulator of a slice by the corrected two-pass algorithm (Chan, Golub and LeVeque
+    /// 1983): the mean `m` first, then with `dᵢ = xᵢ − m`,
+    ///
+    /// ```text
+    /// x̄ = m + Σdᵢ/n,   M₂ = Σdᵢ² − (Σdᵢ)²/n,
+    /// ```
+    ///
+    /// where the correction removes the rounding error of the first pass (constant data give
+    /// exactly their value and `M₂ = 0`).
     ///
     /// The most accurate way to summarize values that are all at hand, and much faster than
     /// `push` per value (no division in the loop, and it vectorizes): the integrator summarizes
@@ -62,13 +70,16 @@ impl MeanVar {
         if values.is_empty() {
             return MeanVar::new();
         }
-        let n = values.len();
-        let mean = values.iter().sum::<f64>() / n as f64;
-        let m2 = values.iter().map(|&x| (x - mean) * (x - mean)).sum();
+        let n = values.len() as f64;
+        let m = values.iter().sum::<f64>() / n;
+        let (sum_d, sum_d2) = values.iter().fold((0.0, 0.0), |(s, s2), &x| {
+            let d = x - m;
+            (s + d, s2 + d * d)
+        });
         MeanVar {
-            count: n as u64,
-            mean,
-            m2,
+            count: values.len() as u64,
+            mean: m + sum_d / n,
+            m2: (sum_d2 - sum_d * sum_d / n).max(0.0),
         }
     }
 

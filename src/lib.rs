@@ -35,6 +35,7 @@ pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;
 pub mod light;
+pub mod plot;
 pub mod sampler;
 pub mod warp;
 

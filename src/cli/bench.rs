@@ -7,7 +7,7 @@ use super::CliResult;
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
-use mcint::sampler::{Sampler, SamplerKind};
+use mcint::sampler::{Sampler, SamplerKind, Stratified};
 use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
@@ -53,11 +53,11 @@ fn best_of(mut f: impl FnMut()) -> f64 {
 
 /// The largest valid design size not above `N` for `kind` in `dim` dimensions.
 fn design_size(kind: SamplerKind, dim: usize) -> u64 {
-    if kind != SamplerKind::Stratified {
-        return N;
+    if kind == SamplerKind::Stratified {
+        Stratified::grid_count_at_most(N, dim)
+    } else {
+        N
     }
-    let m = (N as f64).powf(1.0 / dim as f64).floor() as u64;
-    m.pow(dim as u32)
 }
 
 /// `integrate` on the 8-D Genz Gaussian (1 and all threads), and its per-sample overhead: a

@@ -1,11 +1,18 @@
 //! `mcint demo`: the tour, written under one folder.
 
 use super::pi::report;
+use super::problem::ProblemArgs;
 use super::report::Report;
-use super::{CliResult, SamplerArgs};
+use super::{CliResult, SamplerArgs, converge, variance};
+use clap::Parser;
+use glam::DVec3;
 use mcint::estimate::{BoxDomain, Integral, Integrator, Proposal};
+use mcint::experiment::convergence::ConvergenceStudy;
+use mcint::experiment::irradiance::{Irradiance, Strategy};
 use mcint::experiment::peak::{gaussian_peak, gaussian_peak_exact, gaussian_peak_proposal};
-use mcint::sampler::SamplerKind;
+use mcint::light::Light;
+use mcint::plot::point_set_plot;
+use mcint::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -26,15 +33,139 @@ const PI_SAMPLES: u64 = 1 << 20;
 pub fn run(args: Args, quiet: bool) -> CliResult {
     fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
-    let mut written = vec![pi_table(&args)?];
-    written.push(peak_table(&args)?);
-    if !quiet {
-        println!();
-        for path in written.iter().flatten() {
-            println!("wrote {}", path.display());
-        }
+    let mut written = pi_table(&args)?;
+    written.extend(convergence(&args, quiet)?);
+    written.extend(point_sets(&args)?);
+    written.extend(variance(&args)?);
+    written.extend(peak_table(&args)?);
+    written.extend(irradiance_table(&args)?);
+    println!();
+    for path in &written {
+        println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// Convergence plots for π and the 2-D Genz Gaussian: `converge-pi.png`, `converge-gaussian.png`.
+fn convergence(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let mut written = Vec::new();
+    for (problem, file) in [("pi", "converge-pi"), ("gaussian", "converge-gaussian")] {
+        let p =
+            ProblemArgs::parse_from(["problem", "--problem", problem, "--dim", "2"]).resolve()?;
+        let study = ConvergenceStudy::new(SamplerKind::ALL.to_vec(), 16, 1 << 14, 32, args.seed)?;
+        let png = args.out.join(format!("{file}.png"));
+        let csv = args.out.join(format!("{file}.csv"));
+        println!("\nconvergence, {} (32 replicates per N):\n", p.name);
+        let curves = converge::study(&p, &study, &png, Some(&csv), quiet)?;
+        println!("{:<11} {:>16} {:>8}", "sampler", "fitted slope", "theory");
+        for c in &curves {
+            println!(
+                "{:<11} {:>9.3} ± {:<5.3} {:>7.3}",
+                c.sampler.name(),
+                c.slope,
+                c.slope_std_error,
+                c.theory_slope
+            );
+        }
+        written.extend([png, csv]);
+    }
+    Ok(written)
+}
+
+/// The first points of every design: `points.png`.
+fn point_sets(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    const N: u64 = 256;
+    let project = |kind: SamplerKind,
+                   scramble: Option<Scramble>,
+                   dims: (usize, usize)|
+     -> Result<Vec<[f64; 2]>, SamplerError> {
+        let d = dims.1 + 1;
+        let s = kind.build_scrambled(d, N, args.seed, scramble)?;
+        let mut p = vec![0.0; d];
+        Ok((0..N)
+            .map(|i| {
+                s.point(i, &mut p);
+                [p[dims.0], p[dims.1]]
+            })
+            .collect())
+    };
+    let mut panels = Vec::new();
+    for kind in SamplerKind::ALL {
+        let scramble = kind.default_scramble();
+        let label = scramble.map_or(kind.to_string(), |s| format!("{kind} ({s})"));
+        panels.push((label, project(kind, scramble, (0, 1))?));
+    }
+    for kind in [SamplerKind::Sobol, SamplerKind::Halton] {
+        panels.push((
+            format!("{kind} (none)"),
+            project(kind, Some(Scramble::None), (0, 1))?,
+        ));
+    }
+    panels.push((
+        "halton (none), dims 31-32".into(),
+        project(SamplerKind::Halton, Some(Scramble::None), (30, 31))?,
+    ));
+    panels.push((
+        "halton (permute), dims 31-32".into(),
+        project(SamplerKind::Halton, Some(Scramble::Permute), (30, 31))?,
+    ));
+    panels.push((
+        "sobol (owen), dims 31-32".into(),
+        project(SamplerKind::Sobol, Some(Scramble::Owen), (30, 31))?,
+    ));
+    let path = args.out.join("points.png");
+    point_set_plot(&path, &panels)?;
+    Ok(vec![path])
+}
+
+/// The variance table of the 2-D Genz Gaussian: `variance.csv`.
+fn variance(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let p =
+        ProblemArgs::parse_from(["problem", "--problem", "gaussian", "--dim", "2"]).resolve()?;
+    println!(
+        "\nvariance at 4096 evaluations, {} (64 replicates per method):\n",
+        p.name
+    );
+    let path = args.out.join("variance.csv");
+    let rows = variance::table(&p, 4096, 64, args.seed, Some(&path))?;
+    variance::print_table(&rows);
+    Ok(vec![path])
+}
+
+/// Irradiance from a small bright disk by every strategy: `irradiance.csv`.
+fn irradiance_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let light = Light::Disk {
+        center: DVec3::new(0.0, 0.0, 1.0),
+        normal: -DVec3::Z,
+        radius: 0.1,
+        radiance: 50.0,
+    };
+    println!(
+        "\nirradiance from a disk (r = 0.1, h = 1, L = 50) seen on-axis, 2^14 Sobol points × 16:\n"
+    );
+    println!(
+        "{:<10} {:>12} {:>11} {:>12}",
+        "strategy", "estimate", "std error", "exact"
+    );
+    let path = args.out.join("irradiance.csv");
+    let mut csv = create(&path)?;
+    writeln!(csv, "strategy,estimate,std_error,exact")?;
+    for name in Strategy::NAMES {
+        let strategy: Strategy = name.parse()?;
+        let e = Irradiance::new(light, DVec3::ZERO, DVec3::Z, strategy)?;
+        let r = Integrator::new(SamplerKind::Sobol, 1 << 14)
+            .seed(args.seed)
+            .run(&e)?
+            .remove(0)
+            .estimate;
+        let exact = e.exact().unwrap_or(f64::NAN);
+        println!(
+            "{name:<10} {:>12.8} {:>11.3e} {exact:>12.8}",
+            r.mean, r.std_error
+        );
+        writeln!(csv, "{name},{:?},{:?},{exact:?}", r.mean, r.std_error)?;
+    }
+    Ok(vec![path])
 }
 
 fn create(path: &Path) -> Result<fs::File, String> {

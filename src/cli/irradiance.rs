@@ -31,10 +31,11 @@ fn vector(s: &str) -> Result<DVec3, String> {
     }
 }
 
+/// The light, the receiver and the strategy: what defines an irradiance problem.
 #[derive(Debug, clap::Args)]
-pub struct Args {
+pub struct ProblemArgs {
     /// The light: sky, disk, sphere or quad.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, default_value = "disk")]
     light: LightKind,
     /// Radiance L of the light.
     #[arg(long, default_value_t = 1.0, value_name = "L")]
@@ -69,6 +70,12 @@ pub struct Args {
     /// uniform, cosine, light, mis (balance heuristic) or mis-power (power heuristic, β = 2).
     #[arg(long, default_value = "mis", value_name = "NAME")]
     strategy: Strategy,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    problem: ProblemArgs,
     /// Points per replicate.
     #[arg(long, default_value_t = 1 << 16, value_name = "N")]
     samples: u64,
@@ -82,7 +89,17 @@ pub struct Args {
     json: bool,
 }
 
-impl Args {
+impl ProblemArgs {
+    /// The irradiance estimator these options describe.
+    pub fn estimator(&self) -> Result<Irradiance, String> {
+        Irradiance::new(self.light(), self.point, self.normal, self.strategy)
+    }
+
+    /// Whether the incident radiance is smooth (the sky) or has edges (area lights).
+    pub fn smooth(&self) -> bool {
+        matches!(self.light, LightKind::Sky)
+    }
+
     fn light(&self) -> Light {
         let radiance = self.radiance;
         match self.light {
@@ -113,7 +130,7 @@ impl Args {
 
 pub fn run(args: Args) -> CliResult {
     let start = Instant::now();
-    let estimator = Irradiance::new(args.light(), args.point, args.normal, args.strategy)?;
+    let estimator = args.problem.estimator()?;
     let integrator = args.sampler.integrator(args.samples, args.replicates);
     let r = integrator.run(&estimator)?.remove(0);
     let report = Report::new(

@@ -1,13 +1,16 @@
 //! Argument definitions and dispatch.
 
 mod bench;
+mod converge;
 mod demo;
 mod integrate;
 mod irradiance;
 mod merge;
 mod pi;
 mod points;
+mod problem;
 mod report;
+mod variance;
 
 use clap::{Parser, Subcommand};
 use mcint::estimate::Integrator;
@@ -44,6 +47,10 @@ enum Command {
     Irradiance(irradiance::Args),
     /// Combine partial results written by `integrate --state-out`.
     Merge(merge::Args),
+    /// Convergence study: RMSE against N per sampler, fitted slopes, a log-log plot.
+    Converge(converge::Args),
+    /// Variance table: every sampler and variance-reduction method at equal cost.
+    Variance(variance::Args),
     /// The tour: every sampler on π, written under an output folder.
     Demo(demo::Args),
     /// Measure throughput on this machine in a few seconds.
@@ -99,6 +106,8 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Integrate(a) => integrate::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Irradiance(a) => irradiance::run(a),
+        Command::Converge(a) => converge::run(a, cli.quiet),
+        Command::Variance(a) => variance::run(a),
         Command::Demo(a) => demo::run(a, cli.quiet),
         Command::Bench(a) => bench::run(a, cli.quiet),
     }

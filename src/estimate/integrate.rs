@@ -60,6 +60,25 @@ pub trait PointEstimator: Sync {
     fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample>;
 }
 
+impl<E: PointEstimator + ?Sized> PointEstimator for &E {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+
+    fn outputs(&self) -> usize {
+        (**self).outputs()
+    }
+
+    fn scratch_len(&self) -> usize {
+        (**self).scratch_len()
+    }
+
+    #[inline]
+    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        (**self).eval(u, scratch, out)
+    }
+}
+
 /// What to do with NaN or infinite integrand values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum NonFinitePolicy {
@@ -488,7 +507,10 @@ impl Integrator {
     ///
     /// # Errors
     /// See [`IntegrateError`].
-    pub fn run(&self, est: &impl PointEstimator) -> Result<Vec<Integral>, IntegrateError> {
+    pub fn run(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+    ) -> Result<Vec<Integral>, IntegrateError> {
         let replicates = self.resolved_replicates()?;
         let n = self.samples;
         let dim = est.dim();
@@ -549,13 +571,85 @@ impl Integrator {
     }
 }
 
+/// Evaluates every point of one design on the calling thread: per-output accumulators (chunks
+/// merged pairwise, exactly as [`Integrator::run`] merges them) and the non-finite count.
+///
+/// The building block for studies that run many small designs in parallel (one per task),
+/// such as convergence sweeps.
+///
+/// # Errors
+/// [`IntegrateError::NonFinite`] and [`IntegrateError::ZeroPdf`] as for [`Integrator::run`].
+pub fn evaluate_design(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    policy: NonFinitePolicy,
+) -> Result<(Vec<MeanVar>, u64), IntegrateError> {
+    let n = sampler.num_points();
+    let parts = (0..n.div_ceil(CHUNK))
+        .map(|c| run_chunk(est, sampler, c * CHUNK, ((c + 1) * CHUNK).min(n), policy))
+        .collect::<Result<Vec<_>, _>>()?;
+    let acc = (0..est.outputs())
+        .map(|j| MeanVar::merge_pairwise(&parts.iter().map(|(a, _)| a[j]).collect::<Vec<_>>()))
+        .collect();
+    Ok((acc, parts.iter().map(|(_, b)| b).sum()))
+}
+
+/// A scalar integrand over the unit cube `[0, 1)^dim` as a [`PointEstimator`]: `g(u) = f(u)`.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{FnIntegrand, Integrator};
+/// use mcint::sampler::SamplerKind;
+///
+/// let f = FnIntegrand::new(3, |x: &[f64]| x.iter().sum::<f64>());
+/// let r = Integrator::new(SamplerKind::Halton, 4096).run(&f).unwrap();
+/// assert!((r[0].estimate.mean - 1.5).abs() < 1e-3);
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct FnIntegrand<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: Fn(&[f64]) -> f64 + Sync> FnIntegrand<F> {
+    /// `f` on `[0, 1)^dim`.
+    pub fn new(dim: usize, f: F) -> Self {
+        FnIntegrand { dim, f }
+    }
+}
+
+impl<F: Fn(&[f64]) -> f64 + Sync> PointEstimator for FnIntegrand<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn outputs(&self) -> usize {
+        1
+    }
+
+    fn scratch_len(&self) -> usize {
+        self.dim
+    }
+
+    #[inline]
+    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        let v = (self.f)(u);
+        if !v.is_finite() {
+            scratch.copy_from_slice(u);
+            return Err(BadSample::NonFinite(v));
+        }
+        out[0] = v;
+        Ok(())
+    }
+}
+
 /// Evaluates points `start..end` of `sampler`: per-output accumulators and the non-finite count.
 ///
 /// Values are gathered per block of [`BLOCK`] points (output-major), summarized exactly by two
 /// passes ([`MeanVar::from_slice`]) and merged into the chunk's accumulators: no division and no
 /// allocation per sample.
 fn run_chunk(
-    est: &impl PointEstimator,
+    est: &(impl PointEstimator + ?Sized),
     sampler: &impl Sampler,
     start: u64,
     end: u64,
@@ -639,8 +733,13 @@ impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for 
     }
 }
 
-/// `g(u) = (h(u) + h(1 − u))/2`.
-struct Antithetic<E>(E);
+/// Antithetic pairs: `g(u) = (h(u) + h(1 − u))/2` for any point estimator `h`.
+///
+/// `Var g = (Var h + Cov(h(u), h(1 − u)))/2`: below `Var h / 2` — the variance of two
+/// independent samples — whenever the pair is negatively correlated, as for `h` monotone in every
+/// coordinate. Each point costs two evaluations of `h`.
+#[derive(Clone, Copy, Debug)]
+pub struct Antithetic<E>(pub E);
 
 impl<E: PointEstimator> PointEstimator for Antithetic<E> {
     fn dim(&self) -> usize {
@@ -691,10 +790,31 @@ impl ControlVariate {
         sum: &Integral,
         g_integral: f64,
     ) -> Result<Self, IntegrateError> {
-        let n = f.units.count();
-        let (Some(vf), Some(vg), Some(vs)) =
-            (f.units.variance(), g.units.variance(), sum.units.variance())
-        else {
+        let mut cv = ControlVariate::from_units(&f.units, &g.units, &sum.units, g_integral)?;
+        cv.estimate.count = f.estimate.count;
+        cv.plain = f.estimate;
+        Ok(cv)
+    }
+
+    /// The controlled estimate from the units (samples or replicate means) of `f`, `g` and
+    /// `f + g`, and the known integral `g_integral` of `g`.
+    ///
+    /// # Errors
+    /// [`IntegrateError::TooFewSamples`] with fewer than 3 units or a constant `g`.
+    pub fn from_units(
+        f: &MeanVar,
+        g: &MeanVar,
+        sum: &MeanVar,
+        g_integral: f64,
+    ) -> Result<Self, IntegrateError> {
+        let n = f.count();
+        let (Some(vf), Some(vg), Some(vs), Some(plain), Some(g_mean)) = (
+            f.variance(),
+            g.variance(),
+            sum.variance(),
+            f.estimate(),
+            g.mean(),
+        ) else {
             return Err(IntegrateError::TooFewSamples);
         };
         if n < 3 || vg.is_nan() || vg <= 0.0 {
@@ -703,16 +823,15 @@ impl ControlVariate {
         let cov = 0.5 * (vs - vf - vg);
         let beta = cov / vg;
         let residual = (vf - beta * cov).max(0.0);
-        let mean = f.estimate.mean - beta * (g.estimate.mean - g_integral);
         Ok(ControlVariate {
             estimate: Estimate {
-                mean,
+                mean: plain.mean - beta * (g_mean - g_integral),
                 // Residual variance of the regression, n − 2 degrees of freedom.
                 std_error: (residual * (n - 1) as f64 / (n - 2) as f64 / n as f64).sqrt(),
-                count: f.estimate.count,
+                count: n,
                 dof: n - 2,
             },
-            plain: f.estimate,
+            plain,
             beta,
             variance_reduction: vf / residual,
         })

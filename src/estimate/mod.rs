@@ -15,8 +15,8 @@ mod mis;
 mod proposal;
 
 pub use integrate::{
-    BadSample, CHUNK, ControlVariate, DEFAULT_REPLICATES, Integral, IntegrateError, Integrator,
-    NonFinitePolicy, PointEstimator, Unit,
+    Antithetic, BadSample, CHUNK, ControlVariate, DEFAULT_REPLICATES, FnIntegrand, Integral,
+    IntegrateError, Integrator, NonFinitePolicy, PointEstimator, Unit, evaluate_design,
 };
 pub use mean_var::{Estimate, MeanVar};
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};

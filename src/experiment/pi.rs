@@ -106,3 +106,37 @@ pub fn integrate_pi(integrator: &Integrator) -> Result<Integral, IntegrateError>
     };
     Ok(Integral::from_units(units, unit, n, replicates, 0))
 }
+
+/// The π integrand as a [`PointEstimator`](crate::estimate::PointEstimator):
+/// `g(u) = 4·[u₁² + u₂² < 1]` on `[0, 1)²`, for convergence studies and variance tables.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PiIndicator;
+
+impl crate::estimate::PointEstimator for PiIndicator {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn outputs(&self) -> usize {
+        1
+    }
+
+    fn scratch_len(&self) -> usize {
+        0
+    }
+
+    #[inline]
+    fn eval(
+        &self,
+        u: &[f64],
+        _: &mut [f64],
+        out: &mut [f64],
+    ) -> Result<(), crate::estimate::BadSample> {
+        out[0] = if u[0] * u[0] + u[1] * u[1] < 1.0 {
+            4.0
+        } else {
+            0.0
+        };
+        Ok(())
+    }
+}

@@ -60,6 +60,11 @@ impl Stratified {
         })
     }
 
+    /// The largest valid design size not above `n`: `⌊n^(1/d)⌋^d` (at least 1).
+    pub fn grid_count_at_most(n: u64, dim: usize) -> u64 {
+        checked_pow(integer_root(n.max(1), dim.max(1)), dim.max(1)).unwrap_or(1)
+    }
+
     /// Cells per axis, `m = n^(1/d)`.
     pub fn cells_per_axis(&self) -> u64 {
         self.m

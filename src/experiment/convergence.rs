@@ -1,0 +1,294 @@
+//! Convergence studies: RMSE against N per sampler, with fitted log-log slopes beside theory.
+//!
+//! For each sampler and each `N` of a geometric range (powers of two), `R` independent
+//! randomizations of an `N`-point design each give an estimate `F̂ᵣ`, and
+//!
+//! ```text
+//! RMSE(N) = √( (1/R) Σᵣ (F̂ᵣ − I)² ),     log RMSE ≈ a + b log N,
+//! ```
+//!
+//! with `b` fitted by least squares and its standard error from the residuals. Theory
+//! ([`theory_slope`]): iid and Latin hypercube `−1/2`; jittered `−1/2 − 1/d` for smooth
+//! integrands and `−1/2 − 1/(2d)` across a discontinuity; scrambled Sobol `−3/2` smooth; randomized
+//! Halton `−1` smooth; both QMC `−1/2 − 1/(2d)` across a discontinuity.
+//!
+//! Every (sampler, N, replicate) is its own task with its own seed, evaluated on one thread,
+//! so results do not depend on the number of threads.
+
+use crate::estimate::{
+    IntegrateError, Integrator, NonFinitePolicy, PointEstimator, evaluate_design,
+};
+use crate::sampler::{SamplerKind, Stratified};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Why a study cannot run.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConvergenceError {
+    /// `min_samples > max_samples`, or `min_samples < 2`.
+    BadRange {
+        /// The smallest N.
+        min: u64,
+        /// The largest N.
+        max: u64,
+    },
+    /// Fewer than 2 replicates: no RMSE spread.
+    TooFewReplicates(u32),
+    /// No samplers.
+    NoSamplers,
+    /// An integration failed.
+    Integrate(IntegrateError),
+}
+
+impl fmt::Display for ConvergenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConvergenceError::BadRange { min, max } => write!(
+                f,
+                "the sample range needs 2 ≤ --min-samples ≤ --max-samples (got {min} and {max})"
+            ),
+            ConvergenceError::TooFewReplicates(r) => {
+                write!(f, "--replicates must be at least 2 for an RMSE (got {r})")
+            }
+            ConvergenceError::NoSamplers => f.write_str("at least one sampler is needed"),
+            ConvergenceError::Integrate(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ConvergenceError {}
+
+impl From<IntegrateError> for ConvergenceError {
+    fn from(e: IntegrateError) -> Self {
+        ConvergenceError::Integrate(e)
+    }
+}
+
+/// One point of a convergence curve.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConvergenceRow {
+    /// Points per design (for the stratified sampler the largest `m^d` not above the target).
+    pub samples: u64,
+    /// Root-mean-square error over the replicates.
+    pub rmse: f64,
+    /// The mean of the replicates' within-design standard errors `s/√N`: the error bar a
+    /// single run would claim. Matches the RMSE for iid points and overstates it for
+    /// stratified and QMC designs.
+    pub mean_std_error: f64,
+}
+
+/// One sampler's curve and fit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SamplerCurve {
+    /// The sampler.
+    pub sampler: SamplerKind,
+    /// The fitted slope `b` of log RMSE against log N.
+    pub slope: f64,
+    /// Its standard error (NaN with fewer than three usable points).
+    pub slope_std_error: f64,
+    /// The fitted intercept `a` (natural logarithms).
+    pub intercept: f64,
+    /// The rate theory predicts.
+    pub theory_slope: f64,
+    /// The measured points.
+    pub rows: Vec<ConvergenceRow>,
+}
+
+/// The rate theory predicts for `sampler` in `dim` dimensions, for smooth integrands or across
+/// a discontinuity.
+pub fn theory_slope(sampler: SamplerKind, dim: usize, smooth: bool) -> f64 {
+    let d = dim as f64;
+    match (sampler, smooth) {
+        (SamplerKind::Uniform | SamplerKind::Lhs, _) => -0.5,
+        (SamplerKind::Stratified, true) => -0.5 - 1.0 / d,
+        (SamplerKind::Sobol, true) => -1.5,
+        (SamplerKind::Halton, true) => -1.0,
+        (_, false) => -0.5 - 0.5 / d,
+    }
+}
+
+/// The design of a study.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::FnIntegrand;
+/// use mcint::experiment::convergence::ConvergenceStudy;
+/// use mcint::sampler::SamplerKind;
+///
+/// let f = FnIntegrand::new(2, |x: &[f64]| (x[0] * x[1]).exp());
+/// let exact = 1.317_902_151_454_403_8; // ∫∫ e^{xy}
+/// let study = ConvergenceStudy::new(vec![SamplerKind::Uniform, SamplerKind::Sobol], 64, 4096, 32, 1).unwrap();
+/// let curves = study.run(&f, exact, true, || {}).unwrap();
+/// assert!(curves[1].slope < curves[0].slope); // Sobol converges faster
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvergenceStudy {
+    samplers: Vec<SamplerKind>,
+    min_samples: u64,
+    max_samples: u64,
+    replicates: u32,
+    seed: u64,
+}
+
+impl ConvergenceStudy {
+    /// `replicates` designs of each size `N = min, 2·min, 4·min, … ≤ max` for each sampler.
+    ///
+    /// # Errors
+    /// [`ConvergenceError`] for an empty or inverted range, fewer than 2 replicates, no samplers.
+    pub fn new(
+        samplers: Vec<SamplerKind>,
+        min_samples: u64,
+        max_samples: u64,
+        replicates: u32,
+        seed: u64,
+    ) -> Result<Self, ConvergenceError> {
+        if min_samples < 2 || min_samples > max_samples {
+            return Err(ConvergenceError::BadRange {
+                min: min_samples,
+                max: max_samples,
+            });
+        }
+        if replicates < 2 {
+            return Err(ConvergenceError::TooFewReplicates(replicates));
+        }
+        if samplers.is_empty() {
+            return Err(ConvergenceError::NoSamplers);
+        }
+        Ok(ConvergenceStudy {
+            samplers,
+            min_samples,
+            max_samples,
+            replicates,
+            seed,
+        })
+    }
+
+    /// The design sizes for `sampler` in `dim` dimensions.
+    pub fn sizes(&self, sampler: SamplerKind, dim: usize) -> Vec<u64> {
+        let mut sizes = Vec::new();
+        let mut n = self.min_samples;
+        while n <= self.max_samples {
+            let size = if sampler == SamplerKind::Stratified {
+                Stratified::grid_count_at_most(n, dim)
+            } else {
+                n
+            };
+            if sizes.last() != Some(&size) && size >= 2 {
+                sizes.push(size);
+            }
+            n = match n.checked_mul(2) {
+                Some(next) => next,
+                None => break,
+            };
+        }
+        sizes
+    }
+
+    /// The number of designs the study evaluates (for progress bars).
+    pub fn tasks(&self, dim: usize) -> u64 {
+        self.samplers
+            .iter()
+            .map(|&k| self.sizes(k, dim).len() as u64 * u64::from(self.replicates))
+            .sum()
+    }
+
+    /// Runs the study on `est` (output 0) with the exact value `exact`; `smooth` selects the
+    /// theory rates. `progress` is called once per finished design.
+    ///
+    /// # Errors
+    /// The first failing design's [`IntegrateError`], in task order.
+    pub fn run(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+        exact: f64,
+        smooth: bool,
+        progress: impl Fn() + Sync,
+    ) -> Result<Vec<SamplerCurve>, ConvergenceError> {
+        let dim = est.dim();
+        let tasks: Vec<(usize, u64, u32)> = self
+            .samplers
+            .iter()
+            .enumerate()
+            .flat_map(|(s, &k)| {
+                self.sizes(k, dim)
+                    .into_iter()
+                    .flat_map(move |n| (0..self.replicates).map(move |r| (s, n, r)))
+            })
+            .collect();
+        let results: Vec<Result<(f64, f64), IntegrateError>> = tasks
+            .par_iter()
+            .map(|&(s, n, r)| {
+                let sampler = Integrator::new(self.samplers[s], n)
+                    .seed(self.seed)
+                    .build_sampler(dim, r)?;
+                let (acc, _) = evaluate_design(est, &sampler, NonFinitePolicy::Error)?;
+                progress();
+                let a = acc[0];
+                Ok((
+                    a.mean().unwrap_or(f64::NAN) - exact,
+                    a.std_error().unwrap_or(f64::NAN),
+                ))
+            })
+            .collect();
+        let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let mut curves = Vec::new();
+        let mut k = 0;
+        for &sampler in &self.samplers {
+            let mut rows = Vec::new();
+            for n in self.sizes(sampler, dim) {
+                let reps = &results[k..k + self.replicates as usize];
+                k += self.replicates as usize;
+                let r = f64::from(self.replicates);
+                rows.push(ConvergenceRow {
+                    samples: n,
+                    rmse: (reps.iter().map(|(e, _)| e * e).sum::<f64>() / r).sqrt(),
+                    mean_std_error: reps.iter().map(|(_, s)| s).sum::<f64>() / r,
+                });
+            }
+            let (slope, slope_std_error, intercept) = fit_log_log(&rows);
+            curves.push(SamplerCurve {
+                sampler,
+                slope,
+                slope_std_error,
+                intercept,
+                theory_slope: theory_slope(sampler, dim, smooth),
+                rows,
+            });
+        }
+        Ok(curves)
+    }
+}
+
+/// Least squares of `ln rmse` on `ln samples` over rows with a positive RMSE:
+/// `(slope, its standard error, intercept)`.
+pub fn fit_log_log(rows: &[ConvergenceRow]) -> (f64, f64, f64) {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.rmse > 0.0 && r.rmse.is_finite())
+        .map(|r| ((r.samples as f64).ln(), r.rmse.ln()))
+        .collect();
+    let m = pts.len() as f64;
+    if pts.len() < 2 {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / m,
+        pts.iter().map(|p| p.1).sum::<f64>() / m,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let se = if pts.len() > 2 {
+        let rss: f64 = pts
+            .iter()
+            .map(|p| (p.1 - intercept - slope * p.0).powi(2))
+            .sum();
+        (rss / (m - 2.0) / sxx).sqrt()
+    } else {
+        f64::NAN
+    };
+    (slope, se, intercept)
+}

@@ -36,6 +36,7 @@ pub mod estimate;
 pub mod experiment;
 pub mod light;
 pub mod plot;
+pub mod render;
 pub mod sampler;
 pub mod warp;
 

@@ -9,6 +9,7 @@ mod merge;
 mod pi;
 mod points;
 mod problem;
+mod render;
 mod report;
 mod variance;
 
@@ -51,6 +52,8 @@ enum Command {
     Converge(converge::Args),
     /// Variance table: every sampler and variance-reduction method at equal cost.
     Variance(variance::Args),
+    /// Render a scene with the path tracer.
+    Render(render::Args),
     /// The tour: every sampler on π, written under an output folder.
     Demo(demo::Args),
     /// Measure throughput on this machine in a few seconds.
@@ -108,6 +111,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Irradiance(a) => irradiance::run(a),
         Command::Converge(a) => converge::run(a, cli.quiet),
         Command::Variance(a) => variance::run(a),
+        Command::Render(a) => render::run(a, cli.quiet),
         Command::Demo(a) => demo::run(a, cli.quiet),
         Command::Bench(a) => bench::run(a, cli.quiet),
     }

@@ -1,0 +1,281 @@
+//! Rays, shapes and their intersections, and uniform area sampling of shapes.
+
+use crate::warp::{Frame, square_to_uniform_disk, square_to_uniform_triangle};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A ray `o + t d`, `t ∈ (t_min, t_max)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Origin.
+    pub origin: DVec3,
+    /// Unit direction.
+    pub dir: DVec3,
+}
+
+/// Offset of secondary-ray origins along the normal, against self-intersection.
+pub const EPSILON: f64 = 1e-7;
+
+/// A shape in world space.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase")]
+pub enum Shape {
+    /// A sphere; the normal points outward.
+    Sphere {
+        /// Centre.
+        center: DVec3,
+        /// Radius.
+        radius: f64,
+    },
+    /// The parallelogram `corner + s·edge1 + t·edge2`, `s, t ∈ [0, 1]`; normal `edge1 × edge2`.
+    Quad {
+        /// A corner.
+        corner: DVec3,
+        /// First edge.
+        edge1: DVec3,
+        /// Second edge.
+        edge2: DVec3,
+    },
+    /// A disk; the normal is `normal`.
+    Disk {
+        /// Centre.
+        center: DVec3,
+        /// Unit normal.
+        normal: DVec3,
+        /// Radius.
+        radius: f64,
+    },
+    /// A triangle; normal `(v1 − v0) × (v2 − v0)`.
+    Triangle {
+        /// Vertices.
+        v: [DVec3; 3],
+    },
+}
+
+/// Where a ray hit a shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter.
+    pub t: f64,
+    /// Geometric unit normal (the shape's own orientation).
+    pub normal: DVec3,
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Lower corner.
+    pub lo: DVec3,
+    /// Upper corner.
+    pub hi: DVec3,
+}
+
+impl Bounds {
+    /// The empty box.
+    pub const EMPTY: Bounds = Bounds {
+        lo: DVec3::INFINITY,
+        hi: DVec3::NEG_INFINITY,
+    };
+
+    /// The smallest box holding both.
+    pub fn union(self, o: Bounds) -> Bounds {
+        Bounds {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
+    }
+
+    /// The centre.
+    pub fn center(&self) -> DVec3 {
+        0.5 * (self.lo + self.hi)
+    }
+
+    /// The slab test: whether the ray meets the box within `(0, t_max)`.
+    #[inline]
+    pub fn hit(&self, origin: DVec3, inv_dir: DVec3, t_max: f64) -> bool {
+        let t0 = (self.lo - origin) * inv_dir;
+        let t1 = (self.hi - origin) * inv_dir;
+        let near = t0.min(t1).max_element().max(0.0);
+        let far = t0.max(t1).min_element().min(t_max);
+        near <= far
+    }
+}
+
+impl Shape {
+    /// The nearest hit with `EPSILON < t < t_max`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+        let (o, d) = (ray.origin, ray.dir);
+        let valid = |t: f64| t > EPSILON && t < t_max;
+        match *self {
+            Shape::Sphere { center, radius } => {
+                let oc = o - center;
+                let b = oc.dot(d);
+                let disc = b * b - (oc.length_squared() - radius * radius);
+                if disc < 0.0 {
+                    return None;
+                }
+                let s = disc.sqrt();
+                let t = [-b - s, -b + s].into_iter().find(|&t| valid(t))?;
+                Some(Hit {
+                    t,
+                    normal: (o + t * d - center) / radius,
+                })
+            }
+            Shape::Quad {
+                corner,
+                edge1,
+                edge2,
+            } => {
+                let n = edge1.cross(edge2);
+                let denom = d.dot(n);
+                if denom == 0.0 {
+                    return None;
+                }
+                let t = (corner - o).dot(n) / denom;
+                if !valid(t) {
+                    return None;
+                }
+                let q = o + t * d - corner;
+                let n2 = n.length_squared();
+                let (a, b) = (q.cross(edge2).dot(n) / n2, edge1.cross(q).dot(n) / n2);
+                ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then(|| Hit {
+                    t,
+                    normal: n / n2.sqrt(),
+                })
+            }
+            Shape::Disk {
+                center,
+                normal,
+                radius,
+            } => {
+                let denom = d.dot(normal);
+                if denom == 0.0 {
+                    return None;
+                }
+                let t = (center - o).dot(normal) / denom;
+                (valid(t) && (o + t * d - center).length_squared() <= radius * radius)
+                    .then_some(Hit { t, normal })
+            }
+            Shape::Triangle { v } => {
+                // Möller–Trumbore.
+                let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+                let p = d.cross(e2);
+                let det = e1.dot(p);
+                if det == 0.0 {
+                    return None;
+                }
+                let inv = 1.0 / det;
+                let s = o - v[0];
+                let a = s.dot(p) * inv;
+                if !(0.0..=1.0).contains(&a) {
+                    return None;
+                }
+                let q = s.cross(e1);
+                let b = d.dot(q) * inv;
+                if b < 0.0 || a + b > 1.0 {
+                    return None;
+                }
+                let t = e2.dot(q) * inv;
+                valid(t).then(|| Hit {
+                    t,
+                    normal: e1.cross(e2).normalize(),
+                })
+            }
+        }
+    }
+
+    /// The bounding box.
+    pub fn bounds(&self) -> Bounds {
+        match *self {
+            Shape::Sphere { center, radius } => Bounds {
+                lo: center - radius,
+                hi: center + radius,
+            },
+            Shape::Quad {
+                corner,
+                edge1,
+                edge2,
+            } => {
+                let pts = [
+                    corner,
+                    corner + edge1,
+                    corner + edge2,
+                    corner + edge1 + edge2,
+                ];
+                pts.iter()
+                    .fold(Bounds::EMPTY, |b, &p| b.union(Bounds { lo: p, hi: p }))
+            }
+            Shape::Disk {
+                center,
+                normal,
+                radius,
+            } => {
+                // Extent along axis k: r √(1 − n_k²).
+                let e = radius * (DVec3::ONE - normal * normal).max(DVec3::ZERO).powf(0.5);
+                Bounds {
+                    lo: center - e,
+                    hi: center + e,
+                }
+            }
+            Shape::Triangle { v } => v
+                .iter()
+                .fold(Bounds::EMPTY, |b, &p| b.union(Bounds { lo: p, hi: p })),
+        }
+    }
+
+    /// The surface area.
+    pub fn area(&self) -> f64 {
+        match *self {
+            Shape::Sphere { radius, .. } => 4.0 * PI * radius * radius,
+            Shape::Quad { edge1, edge2, .. } => edge1.cross(edge2).length(),
+            Shape::Disk { radius, .. } => PI * radius * radius,
+            Shape::Triangle { v } => 0.5 * (v[1] - v[0]).cross(v[2] - v[0]).length(),
+        }
+    }
+
+    /// A uniformly distributed point on the surface and its normal (density `1/area`).
+    pub fn sample_area(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+        match *self {
+            Shape::Sphere { center, radius } => {
+                let w = crate::warp::square_to_uniform_sphere(u);
+                (center + radius * w, w)
+            }
+            Shape::Quad {
+                corner,
+                edge1,
+                edge2,
+            } => (
+                corner + u[0] * edge1 + u[1] * edge2,
+                edge1.cross(edge2).normalize(),
+            ),
+            Shape::Disk {
+                center,
+                normal,
+                radius,
+            } => {
+                let d = square_to_uniform_disk(u);
+                let f = Frame::new(normal);
+                (center + radius * (d.x * f.s + d.y * f.t), normal)
+            }
+            Shape::Triangle { v } => {
+                let b = square_to_uniform_triangle(u);
+                (
+                    b[0] * v[0] + b[1] * v[1] + (1.0 - b[0] - b[1]) * v[2],
+                    (v[1] - v[0]).cross(v[2] - v[0]).normalize(),
+                )
+            }
+        }
+    }
+
+    /// Whether the shape's parameters describe a real surface (positive size, finite values).
+    pub fn is_valid(&self) -> bool {
+        self.area() > 0.0
+            && self.area().is_finite()
+            && match *self {
+                Shape::Disk { normal, .. } => (normal.length() - 1.0).abs() < 1e-9,
+                _ => true,
+            }
+    }
+}

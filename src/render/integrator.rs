@@ -1,0 +1,505 @@
+//! The path tracer: the radiance equation `L = Le + R L` solved by its Neumann series, truncated.
+//!
+//! A path of `k` bounces estimates the term `Rᵏ Le`; tracing up to `max_depth` bounces keeps
+//! `(1 + R + … + R^max_depth) Le`. Depth 0 shows the emitters, 1 adds direct light and shadows,
+//! 2 one bounce of indirect light, and so on. Each term can be written as its own image.
+//!
+//! At each vertex the direct light is estimated by the chosen [`LightStrategy`]: BSDF
+//! (cosine) sampling only, light sampling only (next-event estimation with shadow rays), or MIS
+//! of the two with the balance heuristic. All three are unbiased for the same series.
+//!
+//! Sampling: each pixel's `spp` samples use 2-D designs of the chosen sampler, one per pair of
+//! dimensions (film, then per bounce: BSDF direction, light point, light choice and roulette),
+//! every pair an independent randomization with its sample order shuffled (pbrt's padded
+//! samplers). Everything is a pure function of `(seed, pixel, sample)`, so an image is
+//! bit-identical for any number of threads.
+
+use super::geometry::{EPSILON, Ray};
+use super::image::Image;
+use super::scene::Scene;
+use crate::estimate::{Heuristic, MeanVar};
+use crate::sampler::hash::{permute, stream_key};
+use crate::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
+use crate::warp::{
+    Frame, cosine_power_pdf, square_to_cosine_hemisphere, square_to_cosine_power,
+    square_to_uniform_sphere,
+};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::f64::consts::{FRAC_1_PI, PI};
+use std::fmt;
+use std::str::FromStr;
+
+/// How direct light is estimated at each path vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightStrategy {
+    /// Cosine-weighted BSDF sampling only: emitters count when a path hits them.
+    Bsdf,
+    /// Light sampling only (next-event estimation with a shadow ray).
+    Light,
+    /// Both, weighted by the balance heuristic.
+    Mis,
+}
+
+impl FromStr for LightStrategy {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "bsdf" => Ok(LightStrategy::Bsdf),
+            "light" => Ok(LightStrategy::Light),
+            "mis" => Ok(LightStrategy::Mis),
+            _ => Err(format!(
+                "unknown strategy '{s}'; expected one of bsdf, light, mis"
+            )),
+        }
+    }
+}
+
+/// What to render.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Bounces: the series keeps `R⁰ … R^max_depth`.
+    pub max_depth: u32,
+    /// The sampler for every 2-D pair.
+    pub sampler: SamplerKind,
+    /// Its randomization (`None`: the sampler's default).
+    pub scramble: Option<Scramble>,
+    /// The seed.
+    pub seed: u64,
+    /// Direct-light estimation.
+    pub strategy: LightStrategy,
+    /// Russian roulette after three bounces (survival `min(0.95, max β)`, weight `1/q`:
+    /// unbiased).
+    pub russian_roulette: bool,
+}
+
+/// A finished render.
+#[derive(Clone, Debug)]
+pub struct Render {
+    /// The estimate of each pixel's box-filtered radiance.
+    pub image: Image,
+    /// Per-pixel standard error of that estimate (iid formula over the pixel's samples).
+    pub std_error: Image,
+    /// The terms `Rᵏ Le`, `k = 0 … max_depth`; they sum to `image`.
+    pub terms: Vec<Image>,
+    /// Rays traced (camera, bounce and shadow rays).
+    pub rays: u64,
+}
+
+/// Why a render cannot start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RenderError {
+    /// Zero width, height or spp.
+    Empty,
+    /// The sampler rejects the per-pixel design (e.g. stratified needs `spp = m²`).
+    Sampler(SamplerError),
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RenderError::Empty => f.write_str("width, height and spp must be at least 1"),
+            RenderError::Sampler(e) => write!(f, "per-pixel 2-D designs of spp points: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// Dimensions per bounce: BSDF direction (2), light point (2), light choice and roulette (2).
+const DIMS_PER_BOUNCE: usize = 6;
+
+/// One pixel's samples: `pairs` 2-D designs of `spp` points, already shuffled.
+struct PixelSamples {
+    spp: usize,
+    table: Vec<f64>,
+}
+
+impl PixelSamples {
+    fn new(pairs: usize, spp: usize) -> Self {
+        PixelSamples {
+            spp,
+            table: vec![0.0; pairs * spp * 2],
+        }
+    }
+
+    fn fill(&mut self, opts: &RenderOptions, pixel: u64, pairs: usize) -> Result<(), SamplerError> {
+        let spp = self.spp;
+        let scramble = opts.scramble.or(opts.sampler.default_scramble());
+        let mut p = [0.0; 2];
+        for k in 0..pairs {
+            let key = stream_key(opts.seed, pixel * pairs as u64 + k as u64);
+            let design = opts.sampler.build_scrambled(2, spp as u64, key, scramble)?;
+            for s in 0..spp {
+                // The film pair keeps its order; the others are shuffled against it.
+                let i = if k == 0 {
+                    s as u32
+                } else {
+                    permute(s as u32, spp as u64, key as u32)
+                };
+                design.point(u64::from(i), &mut p);
+                self.table[(k * spp + s) * 2..(k * spp + s) * 2 + 2].copy_from_slice(&p);
+            }
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn get(&self, pair: usize, s: usize) -> [f64; 2] {
+        let i = (pair * self.spp + s) * 2;
+        [self.table[i], self.table[i + 1]]
+    }
+}
+
+/// One finished image row: pixel means, standard errors, terms (`max_depth + 1` per pixel) and
+/// the rays it traced.
+struct Row {
+    means: Vec<DVec3>,
+    errors: Vec<DVec3>,
+    terms: Vec<DVec3>,
+    rays: u64,
+}
+
+/// Renders `scene` with `opts`; `progress` is called once per finished row.
+///
+/// # Errors
+/// [`RenderError`] for an empty image or a design the sampler rejects.
+pub fn render(
+    scene: &Scene,
+    opts: &RenderOptions,
+    progress: impl Fn() + Sync,
+) -> Result<Render, RenderError> {
+    if opts.width == 0 || opts.height == 0 || opts.spp == 0 {
+        return Err(RenderError::Empty);
+    }
+    let pairs = 1 + DIMS_PER_BOUNCE / 2 * opts.max_depth as usize;
+    // Fail early on designs the sampler rejects.
+    opts.sampler
+        .build_scrambled(
+            2,
+            u64::from(opts.spp),
+            0,
+            opts.scramble.or(opts.sampler.default_scramble()),
+        )
+        .map_err(RenderError::Sampler)?;
+    let camera = scene.camera.rays(opts.width, opts.height);
+    let terms_n = opts.max_depth as usize + 1;
+    let spp = opts.spp as usize;
+    let rows: Vec<Row> = (0..opts.height)
+        .into_par_iter()
+        .map(|y| {
+            let mut samples = PixelSamples::new(pairs, spp);
+            let mut values = [vec![0.0; spp], vec![0.0; spp], vec![0.0; spp]];
+            let mut terms = vec![DVec3::ZERO; terms_n];
+            let (mut means, mut errors, mut row_terms) = (Vec::new(), Vec::new(), Vec::new());
+            let mut rays = 0u64;
+            for x in 0..opts.width {
+                let pixel = u64::from(y) * u64::from(opts.width) + u64::from(x);
+                samples
+                    .fill(opts, pixel, pairs)
+                    .expect("checked before the loop");
+                let mut pixel_terms = vec![DVec3::ZERO; terms_n];
+                for s in 0..spp {
+                    terms.fill(DVec3::ZERO);
+                    let film = samples.get(0, s);
+                    let ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
+                    let (l, r) = trace(scene, opts, ray, |k| samples.get(k, s), &mut terms);
+                    rays += r;
+                    for (c, v) in values.iter_mut().enumerate() {
+                        v[s] = l[c];
+                    }
+                    for (a, t) in pixel_terms.iter_mut().zip(&terms) {
+                        *a += *t;
+                    }
+                }
+                let stats = values.each_ref().map(|v| MeanVar::from_slice(v));
+                means.push(DVec3::from_array(stats.map(|m| m.mean().unwrap_or(0.0))));
+                errors.push(DVec3::from_array(
+                    stats.map(|m| m.std_error().unwrap_or(0.0)),
+                ));
+                row_terms.extend(pixel_terms.iter().map(|t| *t / spp as f64));
+            }
+            progress();
+            Row {
+                means,
+                errors,
+                terms: row_terms,
+                rays,
+            }
+        })
+        .collect();
+    let mut out = Render {
+        image: Image::new(opts.width, opts.height),
+        std_error: Image::new(opts.width, opts.height),
+        terms: vec![Image::new(opts.width, opts.height); terms_n],
+        rays: 0,
+    };
+    for (
+        y,
+        Row {
+            means,
+            errors,
+            terms: row_terms,
+            rays,
+        },
+    ) in rows.into_iter().enumerate()
+    {
+        let w = opts.width as usize;
+        out.image.pixels[y * w..(y + 1) * w].copy_from_slice(&means);
+        out.std_error.pixels[y * w..(y + 1) * w].copy_from_slice(&errors);
+        for (x, t) in row_terms.chunks_exact(terms_n).enumerate() {
+            for (k, &v) in t.iter().enumerate() {
+                out.terms[k].pixels[y * w + x] = v;
+            }
+        }
+        out.rays += rays;
+    }
+    Ok(out)
+}
+
+/// A sampled direction toward a light: radiance, solid-angle pdf (including the choice of
+/// light), direction and distance.
+struct LightSample {
+    radiance: DVec3,
+    pdf: f64,
+    dir: DVec3,
+    distance: f64,
+}
+
+/// The number of lights: emissive shapes, plus the environment.
+fn light_count(scene: &Scene) -> usize {
+    scene.emitters.len() + usize::from(scene.environment.is_some())
+}
+
+/// Samples one light uniformly, then a point on it by area (or a direction of the environment).
+fn sample_light(scene: &Scene, x: DVec3, choice: f64, u: [f64; 2]) -> Option<LightSample> {
+    let n = light_count(scene);
+    if n == 0 {
+        return None;
+    }
+    let k = ((choice * n as f64) as usize).min(n - 1);
+    let p_choice = 1.0 / n as f64;
+    if k == scene.emitters.len() {
+        let env = scene
+            .environment
+            .expect("the last light is the environment");
+        let dir = if env.power == 0.0 {
+            square_to_uniform_sphere(u)
+        } else {
+            square_to_cosine_power(u, env.power)
+        };
+        let pdf = environment_pdf(scene, dir) * p_choice;
+        return Some(LightSample {
+            radiance: env.radiance(dir),
+            pdf,
+            dir,
+            distance: f64::INFINITY,
+        });
+    }
+    let i = scene.emitters[k];
+    let shape = &scene.shapes[i];
+    let (p, normal) = shape.sample_area(u);
+    let to = p - x;
+    let distance = to.length();
+    let dir = to / distance;
+    let cos_light = normal.dot(-dir).abs();
+    if cos_light <= 0.0 || distance <= 0.0 {
+        return None;
+    }
+    let pdf = p_choice * distance * distance / (shape.area() * cos_light);
+    Some(LightSample {
+        radiance: scene.emitted(i, normal, -dir),
+        pdf,
+        dir,
+        distance,
+    })
+}
+
+/// The density with which [`sample_light`] picks the environment direction `dir`.
+fn environment_pdf(scene: &Scene, dir: DVec3) -> f64 {
+    match scene.environment {
+        Some(e) if e.power == 0.0 => 0.25 * FRAC_1_PI,
+        Some(e) => cosine_power_pdf(dir, e.power),
+        None => 0.0,
+    }
+}
+
+/// One path: its radiance, with the contribution of each bounce count added to `terms`, and
+/// the number of rays it traced. `u(k)` is the sample's value for 2-D pair `k`.
+fn trace(
+    scene: &Scene,
+    opts: &RenderOptions,
+    mut ray: Ray,
+    u: impl Fn(usize) -> [f64; 2],
+    terms: &mut [DVec3],
+) -> (DVec3, u64) {
+    let mut rays = 1u64;
+    let Some((mut shape, mut hit)) = scene.intersect(&ray, f64::INFINITY) else {
+        let env = scene
+            .environment
+            .map_or(DVec3::ZERO, |e| e.radiance(ray.dir));
+        terms[0] += env;
+        return (env, rays);
+    };
+    terms[0] += scene.emitted(shape, hit.normal, -ray.dir);
+    let mut beta = DVec3::ONE;
+    let n_lights = light_count(scene) as f64;
+    let balance = Heuristic::Balance;
+    for (bounce, term) in terms.iter_mut().enumerate().skip(1) {
+        let x = ray.origin + hit.t * ray.dir;
+        let n = if hit.normal.dot(ray.dir) < 0.0 {
+            hit.normal
+        } else {
+            -hit.normal
+        };
+        let albedo = scene.materials[shape].albedo;
+        let base = 1 + (bounce - 1) * 3;
+        let (u_bsdf, u_light, u_misc) = (u(base), u(base + 1), u(base + 2));
+        let origin = x + n * EPSILON * (1.0 + x.abs().max_element());
+        // Next-event estimation.
+        if opts.strategy != LightStrategy::Bsdf {
+            if let Some(ls) = sample_light(scene, origin, u_misc[0], u_light) {
+                let cos = ls.dir.dot(n);
+                if cos > 0.0 && ls.pdf > 0.0 && ls.radiance.max_element() > 0.0 {
+                    rays += 1;
+                    let shadow = Ray {
+                        origin,
+                        dir: ls.dir,
+                    };
+                    let visible = scene
+                        .intersect(&shadow, ls.distance * (1.0 - 1e-9))
+                        .is_none();
+                    if visible {
+                        let w = if opts.strategy == LightStrategy::Mis {
+                            balance.weight(0, &[ls.pdf, cos * FRAC_1_PI])
+                        } else {
+                            1.0
+                        };
+                        *term += beta * albedo * FRAC_1_PI * ls.radiance * (cos * w / ls.pdf);
+                    }
+                }
+            }
+        }
+        // Continue by cosine sampling: f cos / p = albedo.
+        let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(u_bsdf));
+        let cos = dir.dot(n);
+        if cos <= 0.0 {
+            break;
+        }
+        beta *= albedo;
+        ray = Ray { origin, dir };
+        rays += 1;
+        let next = scene.intersect(&ray, f64::INFINITY);
+        let p_bsdf = cos * FRAC_1_PI;
+        // Emission found by the BSDF sample, weighted against light sampling.
+        let weight = |p_light: f64| match opts.strategy {
+            LightStrategy::Bsdf => 1.0,
+            LightStrategy::Light => 0.0,
+            LightStrategy::Mis => balance.weight(1, &[p_light, p_bsdf]),
+        };
+        match next {
+            None => {
+                if let Some(env) = scene.environment {
+                    let p_light = environment_pdf(scene, dir) / n_lights;
+                    *term += beta * env.radiance(dir) * weight(p_light);
+                }
+                break;
+            }
+            Some((s, h)) => {
+                let le = scene.emitted(s, h.normal, -dir);
+                if le.max_element() > 0.0 {
+                    let cos_light = h.normal.dot(dir).abs();
+                    let p_light = h.t * h.t / (scene.shapes[s].area() * cos_light) / n_lights;
+                    *term += beta * le * weight(p_light);
+                }
+                shape = s;
+                hit = h;
+            }
+        }
+        if opts.russian_roulette && bounce >= 3 {
+            let q = beta.max_element().min(0.95);
+            if u_misc[1] >= q {
+                break;
+            }
+            beta /= q;
+        }
+    }
+    (terms.iter().sum(), rays)
+}
+
+/// `E(p, n)` at a surface point of `scene` with visibility, by the renderer's own light
+/// sampling or cosine sampling: the irradiance integral of the warps issue inside a scene.
+///
+/// Returns the estimate and its standard error from `n` iid-or-QMC samples of `sampler`.
+///
+/// # Errors
+/// A design the sampler rejects.
+pub fn irradiance_at(
+    scene: &Scene,
+    p: DVec3,
+    n: DVec3,
+    strategy: LightStrategy,
+    sampler: SamplerKind,
+    samples: u64,
+    seed: u64,
+) -> Result<(f64, f64), SamplerError> {
+    let design = sampler.build(4, samples, seed)?;
+    let frame = Frame::new(n);
+    let origin = p + n * 1e-9;
+    let mut u = [0.0; 4];
+    let values: Vec<f64> = (0..samples)
+        .map(|i| {
+            design.point(i, &mut u);
+            let mut e = 0.0;
+            if strategy != LightStrategy::Bsdf {
+                if let Some(ls) = sample_light(scene, origin, u[2], [u[0], u[1]]) {
+                    let cos = ls.dir.dot(n);
+                    let visible = scene
+                        .intersect(
+                            &Ray {
+                                origin,
+                                dir: ls.dir,
+                            },
+                            ls.distance * (1.0 - 1e-9),
+                        )
+                        .is_none();
+                    if cos > 0.0 && ls.pdf > 0.0 && visible {
+                        let w = if strategy == LightStrategy::Mis {
+                            Heuristic::Balance.weight(0, &[ls.pdf, cos / PI])
+                        } else {
+                            1.0
+                        };
+                        e += ls.radiance.x * cos * w / ls.pdf;
+                    }
+                }
+            }
+            if strategy != LightStrategy::Light {
+                let dir = frame.to_world(square_to_cosine_hemisphere([u[3], u[2]]));
+                let cos = dir.dot(n);
+                if let Some((s, h)) = scene.intersect(&Ray { origin, dir }, f64::INFINITY) {
+                    let le = scene.emitted(s, h.normal, -dir).x;
+                    if le > 0.0 && cos > 0.0 {
+                        let p_light = h.t * h.t
+                            / (scene.shapes[s].area() * h.normal.dot(dir).abs())
+                            / light_count(scene) as f64;
+                        let w = if strategy == LightStrategy::Mis {
+                            Heuristic::Balance.weight(1, &[p_light, cos / PI])
+                        } else {
+                            1.0
+                        };
+                        e += PI * le * w;
+                    }
+                }
+            }
+            e
+        })
+        .collect();
+    let acc = MeanVar::from_slice(&values);
+    Ok((acc.mean().unwrap_or(0.0), acc.std_error().unwrap_or(0.0)))
+}

@@ -1,0 +1,437 @@
+//! The ray tracer: furnace tests, the truncated Neumann series, exact pixel coverage,
+//! irradiance with visibility, determinism and malformed scene files.
+
+use glam::DVec3;
+use mcint::experiment::convergence::{ConvergenceRow, fit_log_log};
+use mcint::experiment::edge::EdgeScene;
+use mcint::render::*;
+use mcint::sampler::SamplerKind;
+use statrs::distribution::{Binomial, DiscreteCDF};
+
+fn opts(spp: u32, max_depth: u32, sampler: SamplerKind, strategy: LightStrategy) -> RenderOptions {
+    RenderOptions {
+        width: 16,
+        height: 16,
+        spp,
+        max_depth,
+        sampler,
+        scramble: None,
+        seed: 1,
+        strategy,
+        russian_roulette: false,
+    }
+}
+
+const STRATEGIES: [LightStrategy; 3] = [
+    LightStrategy::Bsdf,
+    LightStrategy::Light,
+    LightStrategy::Mis,
+];
+
+/// The image mean and its standard error (pixels are independent).
+fn mean_and_error(r: &Render) -> (DVec3, DVec3) {
+    let n = r.image.pixels.len() as f64;
+    let var: DVec3 = r.std_error.pixels.iter().map(|e| *e * *e).sum();
+    (r.image.mean(), (var).powf(0.5) / n)
+}
+
+#[test]
+fn a_diffuse_sphere_in_a_uniform_environment_shows_albedo_times_radiance() {
+    let (a, l) = (0.6, 2.0);
+    let scene = furnace(a, DVec3::splat(l)).unwrap();
+    for depth in [1, 2, 5] {
+        for strategy in STRATEGIES {
+            let r = render(
+                &scene,
+                &opts(16, depth, SamplerKind::Sobol, strategy),
+                || {},
+            )
+            .unwrap();
+            // The central pixels see only the sphere: a·L.
+            for (x, y) in [(7, 7), (8, 8), (7, 8), (8, 7)] {
+                let (v, e) = (r.image.get(x, y).x, r.std_error.get(x, y).x);
+                if strategy == LightStrategy::Bsdf {
+                    assert!((v - a * l).abs() < 1e-12, "depth {depth} {strategy:?}: {v}");
+                } else {
+                    assert!(
+                        (v - a * l).abs() <= 5.0 * e + 1e-12,
+                        "depth {depth} {strategy:?}: {v} ± {e}"
+                    );
+                }
+            }
+            // The corners see the environment.
+            assert_eq!(r.image.get(0, 0), DVec3::splat(l));
+        }
+    }
+    // At a = 1 the sphere vanishes into the environment.
+    let white = furnace(1.0, DVec3::ONE).unwrap();
+    let r = render(
+        &white,
+        &opts(4, 3, SamplerKind::Uniform, LightStrategy::Bsdf),
+        || {},
+    )
+    .unwrap();
+    assert!(
+        r.image
+            .pixels
+            .iter()
+            .all(|p| (*p - DVec3::ONE).abs().max_element() < 1e-12)
+    );
+}
+
+/// Inside a closed sphere that emits `le` and reflects with albedo `a`.
+fn enclosure(a: f64, le: f64) -> Scene {
+    let camera = Camera {
+        origin: DVec3::new(0.1, 0.2, 0.0),
+        look_at: DVec3::new(0.0, 0.0, -1.0),
+        up: DVec3::Y,
+        fov: 90.0,
+    };
+    let m = Material {
+        albedo: DVec3::splat(a),
+        emission: DVec3::splat(le),
+        two_sided: true,
+    };
+    Scene::new(
+        camera,
+        vec![Shape::Sphere {
+            center: DVec3::ZERO,
+            radius: 1.0,
+        }],
+        vec![m],
+        None,
+        Settings {
+            width: 16,
+            height: 16,
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_closed_enclosure_gives_the_partial_sums_of_the_neumann_series() {
+    let (a, le) = (0.5, 1.5);
+    let scene = enclosure(a, le);
+    for depth in [0u32, 1, 3, 6] {
+        let exact = le * (1.0 - a.powi(depth as i32 + 1)) / (1.0 - a);
+        for strategy in STRATEGIES {
+            let r = render(
+                &scene,
+                &opts(16, depth, SamplerKind::Sobol, strategy),
+                || {},
+            )
+            .unwrap();
+            let (m, e) = mean_and_error(&r);
+            if strategy == LightStrategy::Bsdf {
+                assert!(
+                    r.image.pixels.iter().all(|p| (p.x - exact).abs() < 1e-12),
+                    "depth {depth}"
+                );
+            } else {
+                // Light sampling is nearly exact inside a sphere (cos θ cos θ' / d² is constant);
+                // the 1e-7 ray offset then shows as a relative bias of that order.
+                assert!(
+                    (m.x - exact).abs() <= 5.0 * e.x + 1e-6 * exact,
+                    "depth {depth} {strategy:?}: {} ± {} vs {exact}",
+                    m.x,
+                    e.x
+                );
+            }
+            // The terms are the series: term k = a^k Le.
+            for (k, t) in r.terms.iter().enumerate() {
+                let (tm, want) = (t.mean().x, le * a.powi(k as i32));
+                let tolerance = if strategy == LightStrategy::Bsdf {
+                    1e-12
+                } else {
+                    0.05 * want
+                };
+                assert!(
+                    (tm - want).abs() <= tolerance,
+                    "depth {depth} {strategy:?} term {k}: {tm} vs {want}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_terms_sum_to_the_image_and_depth_zero_shows_only_emitters() {
+    let scene = Scene::builtin("cornell").unwrap();
+    let r = render(
+        &scene,
+        &RenderOptions {
+            width: 24,
+            height: 24,
+            ..opts(4, 3, SamplerKind::Sobol, LightStrategy::Mis)
+        },
+        || {},
+    )
+    .unwrap();
+    for (i, p) in r.image.pixels.iter().enumerate() {
+        let sum: DVec3 = r.terms.iter().map(|t| t.pixels[i]).sum();
+        assert!((sum - *p).abs().max_element() < 1e-9);
+    }
+    // Term 0 is black except where the light is seen (the top middle).
+    let lit = r.terms[0]
+        .pixels
+        .iter()
+        .filter(|p| p.max_element() > 0.0)
+        .count();
+    assert!(lit > 0 && lit < 10, "{lit} pixels see the light");
+    assert!(r.terms[1].mean().max_element() > 0.0);
+}
+
+#[test]
+fn the_cornell_box_mean_matches_mitsuba() {
+    // Mitsuba 3.9.1 path tracer, max_depth 8 (= 7 bounces), 256² at 64 spp: (0.2400, 0.1410,
+    // 0.0599). The image mean barely depends on resolution; at 64² × 64 spp its noise is ~0.3%.
+    let scene = Scene::builtin("cornell").unwrap();
+    let o = RenderOptions {
+        width: 64,
+        height: 64,
+        ..opts(64, 7, SamplerKind::Sobol, LightStrategy::Mis)
+    };
+    let m = render(&scene, &o, || {}).unwrap().image.mean();
+    let mitsuba = DVec3::new(0.2400, 0.1410, 0.0599);
+    assert!(((m - mitsuba) / mitsuba).abs().max_element() < 0.02, "{m}");
+}
+
+#[test]
+fn edge_pixels_match_their_exact_coverage() {
+    let e = EdgeScene::default();
+    let scene = edge(&e).unwrap();
+    let spp = 64u32;
+    let o = RenderOptions {
+        width: e.width,
+        height: e.height,
+        ..opts(spp, 0, SamplerKind::Uniform, LightStrategy::Bsdf)
+    };
+    let r = render(&scene, &o, || {}).unwrap();
+    // Each pixel's count of hits is Binomial(spp, coverage): a two-sided exact test at the
+    // Bonferroni level 0.01/4096 per pixel.
+    let level = 0.01 / f64::from(e.width * e.height);
+    for j in 0..e.height {
+        for i in 0..e.width {
+            let p = e.coverage(i, j).clamp(0.0, 1.0);
+            let k = (r.image.get(i, j).x * f64::from(spp)).round() as u64;
+            if p == 0.0 || p == 1.0 {
+                assert_eq!(k as f64, p * f64::from(spp), "pixel ({i}, {j})");
+                continue;
+            }
+            let b = Binomial::new(p, u64::from(spp)).unwrap();
+            let tail = b.cdf(k).min(1.0 - if k == 0 { 0.0 } else { b.cdf(k - 1) });
+            assert!(
+                2.0 * tail >= level,
+                "pixel ({i}, {j}): {k}/{spp} hits, coverage {p}"
+            );
+        }
+    }
+}
+
+#[test]
+fn stratified_and_qmc_pixel_errors_fall_faster_than_iid() {
+    let e = EdgeScene::default();
+    let scene = edge(&e).unwrap();
+    let exact: Vec<f64> = (0..e.height)
+        .flat_map(|j| (0..e.width).map(move |i| (i, j)))
+        .map(|(i, j)| e.coverage(i, j))
+        .collect();
+    let slope = |sampler| {
+        let rows: Vec<ConvergenceRow> = [4u32, 16, 64, 256]
+            .iter()
+            .map(|&spp| {
+                let o = RenderOptions {
+                    width: e.width,
+                    height: e.height,
+                    ..opts(spp, 0, sampler, LightStrategy::Bsdf)
+                };
+                let r = render(&scene, &o, || {}).unwrap();
+                let mse = r
+                    .image
+                    .pixels
+                    .iter()
+                    .zip(&exact)
+                    .map(|(p, x)| (p.x - x).powi(2))
+                    .sum::<f64>()
+                    / exact.len() as f64;
+                ConvergenceRow {
+                    samples: u64::from(spp),
+                    rmse: mse.sqrt(),
+                    mean_std_error: 0.0,
+                }
+            })
+            .collect();
+        fit_log_log(&rows).0
+    };
+    let iid = slope(SamplerKind::Uniform);
+    assert!((iid + 0.5).abs() < 0.1, "iid slope {iid}");
+    for s in [SamplerKind::Stratified, SamplerKind::Sobol] {
+        let b = slope(s);
+        assert!(b < iid - 0.15, "{s}: slope {b} vs iid {iid}");
+    }
+}
+
+#[test]
+fn irradiance_in_the_disk_over_plane_scene_matches_the_closed_form() {
+    let scene = Scene::builtin("disk").unwrap();
+    let (center, r, l) = DISK_LIGHT;
+    let h = center.z;
+    for rho in [0.0, 0.3, 1.0] {
+        // A disk parallel to the receiver, its axis at distance ρ.
+        let (a, b) = (h * h + rho * rho - r * r, h * h + rho * rho + r * r);
+        let exact =
+            std::f64::consts::PI * l / 2.0 * (1.0 - a / (b * b - 4.0 * r * r * rho * rho).sqrt());
+        for strategy in STRATEGIES {
+            let (e, se) = irradiance_at(
+                &scene,
+                DVec3::new(rho, 0.0, 0.0),
+                DVec3::Z,
+                strategy,
+                SamplerKind::Uniform,
+                1 << 16,
+                3,
+            )
+            .unwrap();
+            assert!(
+                (e - exact).abs() <= 5.0 * se,
+                "ρ {rho} {strategy:?}: {e} ± {se} vs {exact}"
+            );
+        }
+    }
+}
+
+#[test]
+fn images_are_identical_for_one_and_two_threads() {
+    let scene = Scene::builtin("cornell").unwrap();
+    for sampler in SamplerKind::ALL {
+        let o = opts(4, 3, sampler, LightStrategy::Mis);
+        let run = |t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| render(&scene, &o, || {}).unwrap())
+        };
+        let (a, b) = (run(1), run(2));
+        assert_eq!(a.image, b.image, "{sampler}");
+        assert_eq!(a.rays, b.rays);
+    }
+}
+
+#[test]
+fn russian_roulette_stays_unbiased() {
+    let (a, le) = (0.7, 1.0);
+    let scene = enclosure(a, le);
+    let exact = le * (1.0 - a.powi(9)) / (1.0 - a);
+    let o = RenderOptions {
+        russian_roulette: true,
+        ..opts(64, 8, SamplerKind::Uniform, LightStrategy::Bsdf)
+    };
+    let r = render(&scene, &o, || {}).unwrap();
+    let (m, e) = mean_and_error(&r);
+    assert!(
+        (m.x - exact).abs() <= 5.0 * e.x,
+        "{} ± {} vs {exact}",
+        m.x,
+        e.x
+    );
+}
+
+fn scene_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mcint-scenes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const CAMERA: &str =
+    "[camera]\norigin = [0, 0, 5]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n";
+
+#[test]
+fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
+    let obj = scene_file("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let good = format!(
+        "{CAMERA}[environment]\nradiance = [1, 1, 1]\n[materials.grey]\nalbedo = [0.5, 0.5, 0.5]\n[[objects]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"grey\"\n[[objects]]\ntype = \"mesh\"\nfile = \"{}\"\nmaterial = \"grey\"\n",
+        obj.file_name().unwrap().to_str().unwrap()
+    );
+    let s = Scene::from_toml_file(&scene_file("good.toml", &good)).unwrap();
+    assert_eq!(s.shapes.len(), 2);
+    let cases = [
+        (
+            "nocamera.toml",
+            "[materials.a]\nalbedo = [1, 1, 1]\n".to_owned(),
+            "camera",
+        ),
+        (
+            "badradius.toml",
+            format!(
+                "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"sphere\"\ncenter = [0,0,0]\nradius = \"big\"\nmaterial = \"a\"\n"
+            ),
+            "line",
+        ),
+        (
+            "nomaterial.toml",
+            format!(
+                "{CAMERA}[[objects]]\ntype = \"sphere\"\ncenter = [0,0,0]\nradius = 1\nmaterial = \"gold\"\n"
+            ),
+            "unknown material 'gold'",
+        ),
+        (
+            "unknownfield.toml",
+            format!("{CAMERA}colour = 3\n"),
+            "colour",
+        ),
+        (
+            "badshape.toml",
+            format!(
+                "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"cone\"\nmaterial = \"a\"\n"
+            ),
+            "cone",
+        ),
+        (
+            "zero.toml",
+            format!(
+                "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"sphere\"\ncenter = [0,0,0]\nradius = 0\nmaterial = \"a\"\n"
+            ),
+            "zero",
+        ),
+        (
+            "albedo.toml",
+            format!(
+                "{CAMERA}[materials.a]\nalbedo = [2,1,1]\n[[objects]]\ntype = \"sphere\"\ncenter = [0,0,0]\nradius = 1\nmaterial = \"a\"\n"
+            ),
+            "albedo",
+        ),
+        (
+            "mesh.toml",
+            format!(
+                "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"mesh\"\nfile = \"missing.obj\"\nmaterial = \"a\"\n"
+            ),
+            "missing.obj",
+        ),
+        ("syntax.toml", "[camera\n".to_owned(), "line 1"),
+    ];
+    for (name, text, needle) in cases {
+        let e = Scene::from_toml_file(&scene_file(name, &text))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(name), "{name}: {e}");
+        assert!(e.contains(needle), "{name}: {e}");
+    }
+    assert!(
+        Scene::load("nowhere")
+            .unwrap_err()
+            .to_string()
+            .contains("cornell, furnace, disk, edge")
+    );
+    let bad_obj = scene_file("bad.obj", "v 0 0\nf 1 2 3\n");
+    let text = format!(
+        "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"mesh\"\nfile = \"bad.obj\"\nmaterial = \"a\"\n"
+    );
+    let e = Scene::from_toml_file(&scene_file("badobj.toml", &text))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.obj line 1"), "{e}");
+    let _ = bad_obj;
+}

@@ -505,3 +505,141 @@ fn irradiance_reports_the_closed_form_when_one_applies() {
     ]);
     assert!(off["exact"].is_null() && off["abs_error"].is_null());
 }
+
+#[test]
+fn render_writes_images_and_reports_json() {
+    let dir = std::env::temp_dir().join(format!("mcint-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pfm = dir.join("furnace.pfm");
+    let o = mcint(
+        &[
+            "render",
+            "--scene",
+            "furnace",
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--spp",
+            "4",
+            "--max-depth",
+            "2",
+            "--out",
+            pfm.to_str().unwrap(),
+            "--terms",
+            "--quiet",
+            "--json",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "width",
+        "height",
+        "spp",
+        "sampler",
+        "seconds",
+        "rays",
+        "rays_per_second",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["width"], 16);
+    assert!(v["rays"].as_u64().unwrap() >= 16 * 16 * 4);
+    for k in 0..=2 {
+        assert!(dir.join(format!("furnace-term{k}.pfm")).exists());
+    }
+    // The same render against itself as reference: RMSE 0. And PNG/EXR outputs.
+    let png = dir.join("furnace.png");
+    let exr = dir.join("furnace.exr");
+    for out in [&png, &exr] {
+        let o = mcint(
+            &[
+                "render",
+                "--scene",
+                "furnace",
+                "--width",
+                "16",
+                "--height",
+                "16",
+                "--spp",
+                "4",
+                "--max-depth",
+                "2",
+                "--out",
+                out.to_str().unwrap(),
+                "--reference",
+                pfm.to_str().unwrap(),
+                "--json",
+            ],
+            None,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert!(v["rmse"].as_f64().unwrap() < 1e-6, "{v}"); // f32 PFM rounding only
+        assert!(std::fs::metadata(out).unwrap().len() > 100);
+    }
+    let bad_toml = dir.join("bad.toml");
+    std::fs::write(&bad_toml, "[camera]\norigin = 1\n").unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["render", "--scene", "kitchen", "--out", "x.png"],
+            "cornell, furnace, disk, edge",
+        ),
+        (
+            vec![
+                "render", "--scene", "furnace", "--out", "x.jpg", "--spp", "1", "--width", "2",
+                "--height", "2",
+            ],
+            ".png, .pfm or .exr",
+        ),
+        (
+            vec![
+                "render",
+                "--scene",
+                bad_toml.to_str().unwrap(),
+                "--out",
+                "x.png",
+            ],
+            "bad.toml",
+        ),
+        (
+            vec![
+                "render",
+                "--scene",
+                "edge",
+                "--sampler",
+                "stratified",
+                "--spp",
+                "8",
+                "--out",
+                "x.png",
+            ],
+            "m^2",
+        ),
+        (
+            vec![
+                "render",
+                "--scene",
+                "furnace",
+                "--strategy",
+                "path",
+                "--out",
+                "x.png",
+            ],
+            "bsdf, light, mis",
+        ),
+        (
+            vec![
+                "render", "--scene", "furnace", "--spp", "0", "--out", "x.png",
+            ],
+            "at least 1",
+        ),
+    ];
+    for (args, needle) in cases {
+        let err = one_line_error(&args);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -7,6 +7,7 @@ use super::CliResult;
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
+use mcint::render::{LightStrategy, RenderOptions, Scene, render};
 use mcint::sampler::{Sampler, SamplerKind, Stratified};
 use serde::Serialize;
 use std::hint::black_box;
@@ -133,6 +134,36 @@ fn integrate_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
     Ok(())
 }
 
+/// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
+/// second is 1e9 / ns_per_unit).
+fn render_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
+    let scene = Scene::builtin("cornell")?;
+    let opts = RenderOptions {
+        width: 64,
+        height: 64,
+        spp: 16,
+        max_depth: 7,
+        sampler: SamplerKind::Sobol,
+        scramble: None,
+        seed: 0,
+        strategy: LightStrategy::Mis,
+        russian_roulette: false,
+    };
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let start = Instant::now();
+        let r = pool.install(|| render(&scene, &opts, || {}))?;
+        let ns = start.elapsed().as_secs_f64() * 1e9 / r.rays as f64;
+        rows.push(row("render-cornell-ray", "sobol", 0, threads, ns));
+        if all == 1 {
+            break;
+        }
+    }
+    Ok(())
+}
+
 fn row(workload: &str, sampler: &str, dim: usize, threads: usize, ns_per_unit: f64) -> Row {
     Row {
         workload: workload.into(),
@@ -195,6 +226,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         }
     }
     integrate_rows(&mut rows, all)?;
+    render_rows(&mut rows, all)?;
     if !quiet && !args.json {
         eprintln!();
     }
@@ -212,7 +244,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             );
         }
         println!(
-            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation)"
+            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray)"
         );
     }
     Ok(())

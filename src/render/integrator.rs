@@ -115,10 +115,13 @@ impl std::error::Error for RenderError {}
 /// Dimensions per bounce: BSDF direction (2), light point (2), light choice and roulette (2).
 const DIMS_PER_BOUNCE: usize = 6;
 
-/// One pixel's samples: `pairs` 2-D designs of `spp` points, already shuffled.
+/// One pixel's samples: `pairs` 2-D designs of `spp` points, already shuffled, each built on
+/// first use (paths that end early never pay for the dimensions of later bounces).
 struct PixelSamples {
     spp: usize,
     table: Vec<f64>,
+    filled: Vec<bool>,
+    pixel: u64,
 }
 
 impl PixelSamples {
@@ -126,32 +129,45 @@ impl PixelSamples {
         PixelSamples {
             spp,
             table: vec![0.0; pairs * spp * 2],
+            filled: vec![false; pairs],
+            pixel: 0,
         }
     }
 
-    fn fill(&mut self, opts: &RenderOptions, pixel: u64, pairs: usize) -> Result<(), SamplerError> {
-        let spp = self.spp;
+    /// Starts a new pixel.
+    fn reset(&mut self, pixel: u64) {
+        self.pixel = pixel;
+        self.filled.fill(false);
+    }
+
+    /// Builds pair `k`'s design for the current pixel.
+    fn fill(&mut self, opts: &RenderOptions, k: usize) {
+        let (spp, pairs) = (self.spp, self.filled.len());
         let scramble = opts.scramble.or(opts.sampler.default_scramble());
+        let key = stream_key(opts.seed, self.pixel * pairs as u64 + k as u64);
+        let design = opts
+            .sampler
+            .build_scrambled(2, spp as u64, key, scramble)
+            .expect("the design was checked before rendering");
         let mut p = [0.0; 2];
-        for k in 0..pairs {
-            let key = stream_key(opts.seed, pixel * pairs as u64 + k as u64);
-            let design = opts.sampler.build_scrambled(2, spp as u64, key, scramble)?;
-            for s in 0..spp {
-                // The film pair keeps its order; the others are shuffled against it.
-                let i = if k == 0 {
-                    s as u32
-                } else {
-                    permute(s as u32, spp as u64, key as u32)
-                };
-                design.point(u64::from(i), &mut p);
-                self.table[(k * spp + s) * 2..(k * spp + s) * 2 + 2].copy_from_slice(&p);
-            }
+        for s in 0..spp {
+            // The film pair keeps its order; the others are shuffled against it.
+            let i = if k == 0 {
+                s as u32
+            } else {
+                permute(s as u32, spp as u64, key as u32)
+            };
+            design.point(u64::from(i), &mut p);
+            self.table[(k * spp + s) * 2..(k * spp + s) * 2 + 2].copy_from_slice(&p);
         }
-        Ok(())
+        self.filled[k] = true;
     }
 
     #[inline]
-    fn get(&self, pair: usize, s: usize) -> [f64; 2] {
+    fn get(&mut self, opts: &RenderOptions, pair: usize, s: usize) -> [f64; 2] {
+        if !self.filled[pair] {
+            self.fill(opts, pair);
+        }
         let i = (pair * self.spp + s) * 2;
         [self.table[i], self.table[i + 1]]
     }
@@ -201,15 +217,13 @@ pub fn render(
             let mut rays = 0u64;
             for x in 0..opts.width {
                 let pixel = u64::from(y) * u64::from(opts.width) + u64::from(x);
-                samples
-                    .fill(opts, pixel, pairs)
-                    .expect("checked before the loop");
+                samples.reset(pixel);
                 let mut pixel_terms = vec![DVec3::ZERO; terms_n];
                 for s in 0..spp {
                     terms.fill(DVec3::ZERO);
-                    let film = samples.get(0, s);
+                    let film = samples.get(opts, 0, s);
                     let ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
-                    let (l, r) = trace(scene, opts, ray, |k| samples.get(k, s), &mut terms);
+                    let (l, r) = trace(scene, opts, ray, |k| samples.get(opts, k, s), &mut terms);
                     rays += r;
                     for (c, v) in values.iter_mut().enumerate() {
                         v[s] = l[c];
@@ -336,7 +350,7 @@ fn trace(
     scene: &Scene,
     opts: &RenderOptions,
     mut ray: Ray,
-    u: impl Fn(usize) -> [f64; 2],
+    mut u: impl FnMut(usize) -> [f64; 2],
     terms: &mut [DVec3],
 ) -> (DVec3, u64) {
     let mut rays = 1u64;

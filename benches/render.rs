@@ -1,0 +1,39 @@
+//! The path tracer: the Cornell box at 64 × 64, 4 spp, 7 bounces, with MIS direct light, on one
+//! thread and on all threads (throughput in pixels).
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mcint::render::{LightStrategy, RenderOptions, Scene, render};
+use mcint::sampler::SamplerKind;
+use std::hint::black_box;
+
+fn cornell(c: &mut Criterion) {
+    let scene = Scene::builtin("cornell").unwrap();
+    let opts = RenderOptions {
+        width: 64,
+        height: 64,
+        spp: 4,
+        max_depth: 7,
+        sampler: SamplerKind::Sobol,
+        scramble: None,
+        seed: 0,
+        strategy: LightStrategy::Mis,
+        russian_roulette: false,
+    };
+    let mut group = c.benchmark_group("render_cornell");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(64 * 64));
+    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
+            b.iter(|| pool.install(|| black_box(render(&scene, &opts, || {}).unwrap())))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, cornell);
+criterion_main!(benches);

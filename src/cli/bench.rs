@@ -234,12 +234,12 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         println!("{}", serde_json::to_string(&Report { rows })?);
     } else {
         println!(
-            "{:<8} {:<11} {:>4} {:>8} {:>12}",
+            "{:<19} {:<11} {:>4} {:>8} {:>12}",
             "workload", "sampler", "dim", "threads", "ns/unit"
         );
         for r in &rows {
             println!(
-                "{:<8} {:<11} {:>4} {:>8} {:>12.3}",
+                "{:<19} {:<11} {:>4} {:>8} {:>12.3}",
                 r.workload, r.sampler, r.dim, r.threads, r.ns_per_unit
             );
         }

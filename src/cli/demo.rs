@@ -8,10 +8,12 @@ use clap::Parser;
 use glam::DVec3;
 use mcint::estimate::{BoxDomain, Integral, Integrator, Proposal};
 use mcint::experiment::convergence::ConvergenceStudy;
+use mcint::experiment::edge::EdgeScene;
 use mcint::experiment::irradiance::{Irradiance, Strategy};
 use mcint::experiment::peak::{gaussian_peak, gaussian_peak_exact, gaussian_peak_proposal};
 use mcint::light::Light;
 use mcint::plot::point_set_plot;
+use mcint::render::{self, Image, LightStrategy, RenderOptions, Scene};
 use mcint::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
 use std::fs;
 use std::io::Write;
@@ -39,6 +41,8 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     written.extend(variance(&args)?);
     written.extend(peak_table(&args)?);
     written.extend(irradiance_table(&args)?);
+    written.extend(antialiasing(&args)?);
+    written.extend(cornell(&args, quiet)?);
     println!();
     for path in &written {
         println!("wrote {}", path.display());
@@ -130,6 +134,131 @@ fn variance(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     let rows = variance::table(&p, 4096, 64, args.seed, Some(&path))?;
     variance::print_table(&rows);
     Ok(vec![path])
+}
+
+/// `|a − b|` per pixel, amplified by `gain`, as a grey image.
+fn error_map(a: &Image, b: &Image, gain: f64) -> Image {
+    let mut out = a.clone();
+    for (o, (x, y)) in out.pixels.iter_mut().zip(a.pixels.iter().zip(&b.pixels)) {
+        *o = DVec3::splat(((*x - *y).abs().element_sum() / 3.0 * gain).min(1.0));
+    }
+    out
+}
+
+fn options(
+    width: u32,
+    height: u32,
+    spp: u32,
+    max_depth: u32,
+    sampler: SamplerKind,
+    seed: u64,
+) -> RenderOptions {
+    RenderOptions {
+        width,
+        height,
+        spp,
+        max_depth,
+        sampler,
+        scramble: None,
+        seed,
+        strategy: LightStrategy::Mis,
+        russian_roulette: false,
+    }
+}
+
+/// The edge scene at 16 spp with every sampler against its exact coverage: `antialias.png`
+/// (renders above, error maps × 4 below) and `antialias.csv`.
+fn antialiasing(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let e = EdgeScene::default();
+    let scene = render::edge(&e)?;
+    let mut exact = Image::new(e.width, e.height);
+    for j in 0..e.height {
+        for i in 0..e.width {
+            exact.pixels[(j * e.width + i) as usize] = DVec3::splat(e.coverage(i, j));
+        }
+    }
+    println!("\nantialiasing: the edge scene (exact pixel coverage known), 16 spp:\n");
+    println!("{:<11} {:>10}", "sampler", "RMSE");
+    let (mut renders, mut errors) = (Vec::new(), Vec::new());
+    let csv_path = args.out.join("antialias.csv");
+    let mut csv = create(&csv_path)?;
+    writeln!(csv, "sampler,spp,rmse")?;
+    for kind in SamplerKind::ALL {
+        let r = render::render(
+            &scene,
+            &options(e.width, e.height, 16, 0, kind, args.seed),
+            || {},
+        )?;
+        let rmse = r.image.rmse(&exact)?;
+        println!("{:<11} {rmse:>10.4e}", kind.name());
+        writeln!(csv, "{},16,{rmse:?}", kind.name())?;
+        errors.push(error_map(&r.image, &exact, 4.0).upscaled(4));
+        renders.push(r.image.upscaled(4));
+    }
+    renders.extend(errors);
+    let path = args.out.join("antialias.png");
+    Image::mosaic(&renders, SamplerKind::ALL.len(), 8).write(&path)?;
+    Ok(vec![path, csv_path])
+}
+
+/// The Cornell box: every sampler at 16 spp against a 1024-spp reference (`cornell-samplers.png`,
+/// renders above, error maps × 8 below), the Neumann-series terms R⁰Le … R³Le and their sum
+/// (`cornell-terms.png`), and a 256² render at 64 spp (`cornell.png`).
+fn cornell(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let scene = Scene::builtin("cornell")?;
+    let (w, h) = (64, 64);
+    println!("\nthe Cornell box, 64² at 16 spp against a 1024-spp reference, 7 bounces:\n");
+    let bar = converge::progress_bar(u64::from(h), quiet);
+    let reference = render::render(
+        &scene,
+        &options(w, h, 1024, 7, SamplerKind::Sobol, args.seed ^ 1),
+        || bar.inc(1),
+    )?
+    .image;
+    bar.finish_and_clear();
+    println!("{:<11} {:>10} {:>13}", "sampler", "RMSE", "relative MSE");
+    let (mut renders, mut errors) = (Vec::new(), Vec::new());
+    let csv_path = args.out.join("cornell-samplers.csv");
+    let mut csv = create(&csv_path)?;
+    writeln!(csv, "sampler,spp,rmse,relative_mse")?;
+    for kind in SamplerKind::ALL {
+        let img = render::render(&scene, &options(w, h, 16, 7, kind, args.seed), || {})?.image;
+        let (rmse, rel) = (img.rmse(&reference)?, img.relative_mse(&reference)?);
+        println!("{:<11} {rmse:>10.4e} {rel:>13.4e}", kind.name());
+        writeln!(csv, "{},16,{rmse:?},{rel:?}", kind.name())?;
+        errors.push(error_map(&img, &reference, 8.0).upscaled(3));
+        renders.push(img.upscaled(3));
+    }
+    renders.extend(errors);
+    let samplers = args.out.join("cornell-samplers.png");
+    Image::mosaic(&renders, SamplerKind::ALL.len(), 8).write(&samplers)?;
+    let r = render::render(
+        &scene,
+        &options(128, 128, 32, 3, SamplerKind::Sobol, args.seed),
+        || {},
+    )?;
+    let mut strip = r.terms.clone();
+    strip.push(r.image.clone());
+    let terms = args.out.join("cornell-terms.png");
+    Image::mosaic(&strip, strip.len(), 6).write(&terms)?;
+    println!(
+        "\nNeumann series at 128², 32 spp: R⁰Le (emitters), R¹Le (direct light and shadows), R²Le, R³Le, and their sum → cornell-terms.png"
+    );
+    let bar = converge::progress_bar(256, quiet);
+    let full = render::render(
+        &scene,
+        &options(256, 256, 64, 7, SamplerKind::Sobol, args.seed),
+        || bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    let m = full.image.mean();
+    println!(
+        "cornell.png: 256², 64 spp, 7 bounces, mean pixel ({:.4}, {:.4}, {:.4}); Mitsuba 3: (0.2400, 0.1410, 0.0599)",
+        m.x, m.y, m.z
+    );
+    let png = args.out.join("cornell.png");
+    full.image.write(&png)?;
+    Ok(vec![samplers, csv_path, terms, png])
 }
 
 /// Irradiance from a small bright disk by every strategy: `irradiance.csv`.

@@ -1,6 +1,7 @@
 //! Sampler throughput: block fill of 2^16 points in d = 2 and d = 16 for every sampler, and
 //! random access (`point`) in a scattered order for the sequences (coherent vs incoherent
-//! access, as sobol_burley benches it). Throughput is in coordinates.
+//! access, as sobol_burley benches it). Throughput is in coordinates. Also the centered
+//! discrepancy of 4096 points in d = 4.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mcint::sampler::{Sampler, SamplerKind};
@@ -49,5 +50,15 @@ fn random_access(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fill, random_access);
+fn discrepancy(c: &mut Criterion) {
+    use mcint::discrepancy::{DiscrepancyKind, discrepancy};
+    let s = SamplerKind::Sobol.build(4, 4096, 1).unwrap();
+    let mut pts = vec![0.0; 4 * 4096];
+    s.fill(0, &mut pts);
+    c.bench_function("centered_discrepancy_4096_d4", |b| {
+        b.iter(|| black_box(discrepancy(&pts, 4, DiscrepancyKind::Centered).unwrap()))
+    });
+}
+
+criterion_group!(benches, fill, random_access, discrepancy);
 criterion_main!(benches);

@@ -174,6 +174,22 @@ fn importance_sampling_fixes_the_8d_gaussian_peak() {
     // A truncated normal a little wider than the peak (1.2 σ).
     let proposal = gaussian_peak_proposal(8, 1.2).unwrap();
     let is = sobol.integrate(f, &proposal).unwrap();
+    // Replicate means of a good proposal are nearly equal weights: ESS close to R.
+    assert!(is.units.effective_sample_size().unwrap() > 7.99);
+    let iid_is = Integrator::new(SamplerKind::Uniform, 1 << 14)
+        .seed(2)
+        .integrate(f, &proposal)
+        .unwrap();
+    let ess = iid_is.units.effective_sample_size().unwrap();
+    assert!(ess > 0.5 * 16384.0 && ess < 16384.0, "IS weights ESS {ess}");
+    let plain_iid = Integrator::new(SamplerKind::Uniform, 1 << 14)
+        .seed(2)
+        .integrate(f, &BoxDomain::unit(8).unwrap())
+        .unwrap();
+    assert!(
+        plain_iid.units.effective_sample_size().unwrap() < 100.0,
+        "a few points carry the plain estimate"
+    );
     assert!(
         (is.estimate.mean / exact - 1.0).abs() < 1e-3,
         "{:?}",

@@ -4,6 +4,7 @@
 //! runs to see what their machine does.
 
 use super::CliResult;
+use mcint::discrepancy::{DiscrepancyKind, discrepancy};
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
@@ -134,6 +135,24 @@ fn integrate_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
     Ok(())
 }
 
+/// The centered discrepancy of 4096 scrambled Sobol points in d = 4: ms per call (all threads).
+fn discrepancy_row(rows: &mut Vec<Row>) -> CliResult {
+    let s = SamplerKind::Sobol.build(4, 4096, 1)?;
+    let mut pts = vec![0.0; 4 * 4096];
+    s.fill(0, &mut pts);
+    let secs = best_of(|| {
+        black_box(discrepancy(&pts, 4, DiscrepancyKind::Centered).ok());
+    });
+    rows.push(row(
+        "discrepancy-cd-4096",
+        "sobol",
+        4,
+        rayon::current_num_threads(),
+        secs * 1e3,
+    ));
+    Ok(())
+}
+
 /// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
 /// second is 1e9 / ns_per_unit).
 fn render_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
@@ -225,6 +244,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             break;
         }
     }
+    discrepancy_row(&mut rows)?;
     integrate_rows(&mut rows, all)?;
     render_rows(&mut rows, all)?;
     if !quiet && !args.json {
@@ -244,7 +264,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             );
         }
         println!(
-            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray)"
+            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray; discrepancy: ms per call)"
         );
     }
     Ok(())

@@ -158,6 +158,31 @@ impl MeanVar {
         self.variance().map(|v| (v / self.count as f64).sqrt())
     }
 
+    /// Kish's effective sample size `(Σwᵢ)² / Σwᵢ²` of the values read as importance weights
+    /// `wᵢ ≥ 0` (for importance sampling, `wᵢ = f(xᵢ)/p(xᵢ)` of a non-negative `f`):
+    ///
+    /// ```text
+    /// ESS = n x̄² / (x̄² + M₂/n)   ∈ [1, n],
+    /// ```
+    ///
+    /// `n` when every weight is equal (a perfect proposal), near 1 when one weight dominates.
+    /// `None` when empty or when all values are zero.
+    ///
+    /// # Example
+    /// ```
+    /// use mcint::estimate::MeanVar;
+    ///
+    /// let equal: MeanVar = [2.0; 8].into_iter().collect();
+    /// assert_eq!(equal.effective_sample_size(), Some(8.0));
+    /// let one: MeanVar = [0.0, 0.0, 0.0, 5.0].into_iter().collect();
+    /// assert!((one.effective_sample_size().unwrap() - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn effective_sample_size(&self) -> Option<f64> {
+        let n = self.count as f64;
+        let sum_sq = n * self.mean * self.mean + self.m2;
+        (self.count > 0 && sum_sq > 0.0).then(|| n * n * self.mean * self.mean / sum_sq)
+    }
+
     /// The estimate of the mean with its standard error and `n − 1` degrees of freedom, `None`
     /// for fewer than two values.
     pub fn estimate(&self) -> Option<Estimate> {

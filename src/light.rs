@@ -7,9 +7,10 @@
 //! uniformly by area (spheres by the cone they subtend) and converted to solid angle with
 //! `p_ω = d² / (A |cos θ_light|)`.
 
+use crate::render::{Hit, Ray, Shape};
 use crate::warp::{
-    Frame, cosine_power_pdf, square_to_cone, square_to_cosine_power, square_to_uniform_disk,
-    square_to_uniform_sphere, uniform_cone_pdf,
+    Frame, cosine_power_pdf, square_to_cone, square_to_cosine_power, square_to_uniform_sphere,
+    uniform_cone_pdf,
 };
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -142,59 +143,74 @@ impl Light {
         }
     }
 
-    /// The radiance arriving at `p` from direction `w` (unit), and the distance to the light
-    /// along it (infinite when missed or for the sky).
-    pub fn radiance(&self, p: DVec3, w: DVec3) -> (f64, f64) {
+    /// The geometry of an area light, as the renderer's shape (`None` for the sky).
+    pub fn shape(&self) -> Option<Shape> {
         match *self {
-            Light::Sky { radiance, power } => {
-                if w.z > 0.0 {
-                    (radiance * w.z.powf(power), f64::INFINITY)
-                } else {
-                    (0.0, f64::INFINITY)
-                }
-            }
+            Light::Sky { .. } => None,
             Light::Disk {
                 center,
                 normal,
                 radius,
-                radiance,
-            } => {
-                let denom = w.dot(normal);
-                if denom >= 0.0 {
-                    // Parallel, or arriving at the back: a one-sided disk sends nothing.
-                    return (0.0, f64::INFINITY);
-                }
-                let t = (center - p).dot(normal) / denom;
-                if t > 0.0 && (p + t * w - center).length_squared() <= radius * radius {
-                    (radiance, t)
-                } else {
-                    (0.0, f64::INFINITY)
-                }
-            }
-            Light::Sphere {
+                ..
+            } => Some(Shape::Disk {
                 center,
+                normal,
                 radius,
-                radiance,
-            } => match ray_sphere(p, w, center, radius) {
-                Some(t) => (radiance, t),
-                None => (0.0, f64::INFINITY),
-            },
+            }),
+            Light::Sphere { center, radius, .. } => Some(Shape::Sphere { center, radius }),
             Light::Quad {
                 corner,
                 edge1,
                 edge2,
-                radiance,
-            } => match ray_parallelogram(p, w, corner, edge1, edge2) {
-                Some(t) => (radiance, t),
-                None => (0.0, f64::INFINITY),
-            },
+                ..
+            } => Some(Shape::Quad {
+                corner,
+                edge1,
+                edge2,
+            }),
+        }
+    }
+
+    /// The light's radiance `L`.
+    fn level(&self) -> f64 {
+        match *self {
+            Light::Sky { radiance, .. }
+            | Light::Disk { radiance, .. }
+            | Light::Sphere { radiance, .. }
+            | Light::Quad { radiance, .. } => radiance,
+        }
+    }
+
+    /// Where the ray from `p` along `w` meets the light's surface, seen from its emitting side
+    /// (a disk emits toward its normal only).
+    fn hit(&self, p: DVec3, w: DVec3) -> Option<Hit> {
+        let hit = self
+            .shape()?
+            .intersect(&Ray { origin: p, dir: w }, f64::INFINITY)?;
+        match self {
+            Light::Disk { normal, .. } if w.dot(*normal) >= 0.0 => None,
+            _ => Some(hit),
+        }
+    }
+
+    /// The radiance arriving at `p` from direction `w` (unit), and the distance to the light
+    /// along it (infinite when missed or for the sky).
+    pub fn radiance(&self, p: DVec3, w: DVec3) -> (f64, f64) {
+        match *self {
+            Light::Sky { radiance, power } if w.z > 0.0 => {
+                (radiance * w.z.powf(power), f64::INFINITY)
+            }
+            Light::Sky { .. } => (0.0, f64::INFINITY),
+            _ => self
+                .hit(p, w)
+                .map_or((0.0, f64::INFINITY), |h| (self.level(), h.t)),
         }
     }
 
     /// A direction from `p` toward the light, from `u ∈ [0, 1)²`.
     pub fn sample(&self, p: DVec3, u: [f64; 2]) -> LightSample {
-        match *self {
-            Light::Sky { radiance, power } => {
+        match (*self, self.shape()) {
+            (Light::Sky { radiance, power }, _) => {
                 let w = square_to_cosine_power(u, power);
                 LightSample {
                     direction: w,
@@ -203,84 +219,57 @@ impl Light {
                     distance: f64::INFINITY,
                 }
             }
-            Light::Disk {
-                center,
-                normal,
-                radius,
-                ..
-            } => {
-                let d = square_to_uniform_disk(u);
-                let frame = Frame::new(normal);
-                let x = center + radius * (d.x * frame.s + d.y * frame.t);
-                self.area_sample(p, x, normal, PI * radius * radius)
-            }
-            Light::Sphere {
-                center,
-                radius,
-                radiance,
-            } => {
+            (Light::Sphere { center, radius, .. }, _) => {
                 let to_center = center - p;
                 let dist2 = to_center.length_squared();
-                if dist2 <= radius * radius {
+                let w = if dist2 <= radius * radius {
                     // Inside: the light fills every direction.
-                    let w = square_to_uniform_sphere(u);
-                    let t = ray_sphere(p, w, center, radius).unwrap_or(0.0);
-                    return LightSample {
-                        direction: w,
-                        pdf: 0.25 / PI,
-                        radiance,
-                        distance: t,
-                    };
-                }
-                let cos_max = (1.0 - radius * radius / dist2).max(0.0).sqrt();
-                let frame = Frame::new(to_center / dist2.sqrt());
-                let w = frame.to_world(square_to_cone(u, cos_max));
+                    square_to_uniform_sphere(u)
+                } else {
+                    let cos_max = (1.0 - radius * radius / dist2).max(0.0).sqrt();
+                    Frame::new(to_center / dist2.sqrt()).to_world(square_to_cone(u, cos_max))
+                };
                 let (l, t) = self.radiance(p, w);
                 LightSample {
                     direction: w,
-                    pdf: uniform_cone_pdf(frame.to_local(w), cos_max),
+                    pdf: self.pdf(p, w),
                     radiance: l,
                     distance: t,
                 }
             }
-            Light::Quad {
-                corner,
-                edge1,
-                edge2,
-                ..
-            } => {
-                let x = corner + u[0] * edge1 + u[1] * edge2;
-                let n = edge1.cross(edge2);
-                self.area_sample(p, x, n.normalize(), n.length())
+            (_, Some(shape)) => {
+                // Uniform area sampling converted to solid angle: p_ω = d²/(A |cos θ_light|).
+                let (x, normal) = shape.sample_area(u);
+                let to = x - p;
+                let dist = to.length();
+                let w = to / dist;
+                let cos_light = w.dot(normal).abs();
+                let pdf = if cos_light > 0.0 {
+                    dist * dist / (shape.area() * cos_light)
+                } else {
+                    0.0
+                };
+                let radiance = if pdf > 0.0 {
+                    self.radiance(p, w).0
+                } else {
+                    0.0
+                };
+                LightSample {
+                    direction: w,
+                    pdf,
+                    radiance,
+                    distance: dist,
+                }
             }
-        }
-    }
-
-    /// Uniform area sampling converted to solid angle: `p_ω = d²/(A |cos θ_light|)`.
-    fn area_sample(&self, p: DVec3, x: DVec3, normal: DVec3, area: f64) -> LightSample {
-        let to = x - p;
-        let dist = to.length();
-        let w = to / dist;
-        let cos_light = w.dot(normal).abs();
-        let (radiance, _) = self.radiance(p, w);
-        let pdf = if cos_light > 0.0 {
-            dist * dist / (area * cos_light)
-        } else {
-            0.0
-        };
-        LightSample {
-            direction: w,
-            pdf,
-            radiance: if pdf > 0.0 { radiance } else { 0.0 },
-            distance: dist,
+            (_, None) => unreachable!("every light but the sky has a shape"),
         }
     }
 
     /// The solid-angle density with which [`sample`](Self::sample) picks `w` from `p`.
     pub fn pdf(&self, p: DVec3, w: DVec3) -> f64 {
-        match *self {
-            Light::Sky { power, .. } => cosine_power_pdf(w, power),
-            Light::Sphere { center, radius, .. } => {
+        match (*self, self.shape()) {
+            (Light::Sky { power, .. }, _) => cosine_power_pdf(w, power),
+            (Light::Sphere { center, radius, .. }, _) => {
                 let to_center = center - p;
                 let dist2 = to_center.length_squared();
                 if dist2 <= radius * radius {
@@ -289,35 +278,11 @@ impl Light {
                 let cos_max = (1.0 - radius * radius / dist2).max(0.0).sqrt();
                 uniform_cone_pdf(Frame::new(to_center / dist2.sqrt()).to_local(w), cos_max)
             }
-            Light::Disk {
-                center,
-                normal,
-                radius,
-                ..
-            } => {
-                let denom = w.dot(normal);
-                if denom == 0.0 {
-                    return 0.0;
-                }
-                let t = (center - p).dot(normal) / denom;
-                if t > 0.0 && (p + t * w - center).length_squared() <= radius * radius {
-                    t * t / (PI * radius * radius * denom.abs())
-                } else {
-                    0.0
-                }
-            }
-            Light::Quad {
-                corner,
-                edge1,
-                edge2,
-                ..
-            } => match ray_parallelogram(p, w, corner, edge1, edge2) {
-                Some(t) => {
-                    let n = edge1.cross(edge2);
-                    t * t / (n.length() * w.dot(n.normalize()).abs())
-                }
+            (_, Some(shape)) => match shape.intersect(&Ray { origin: p, dir: w }, f64::INFINITY) {
+                Some(h) => h.t * h.t / (shape.area() * w.dot(h.normal).abs()),
                 None => 0.0,
             },
+            (_, None) => unreachable!("every light but the sky has a shape"),
         }
     }
 
@@ -380,38 +345,6 @@ impl Light {
             }
         }
     }
-}
-
-/// The nearest `t > 0` with `|p + t w − c| = r`.
-fn ray_sphere(p: DVec3, w: DVec3, c: DVec3, r: f64) -> Option<f64> {
-    let oc = p - c;
-    let b = oc.dot(w);
-    let disc = b * b - (oc.length_squared() - r * r);
-    if disc < 0.0 {
-        return None;
-    }
-    let s = disc.sqrt();
-    [-b - s, -b + s].into_iter().find(|&t| t > 0.0)
-}
-
-/// The `t > 0` where `p + t w` hits the parallelogram `c + s e₁ + t e₂`.
-fn ray_parallelogram(p: DVec3, w: DVec3, c: DVec3, e1: DVec3, e2: DVec3) -> Option<f64> {
-    let n = e1.cross(e2);
-    let denom = w.dot(n);
-    if denom == 0.0 {
-        return None;
-    }
-    let t = (c - p).dot(n) / denom;
-    if t <= 0.0 {
-        return None;
-    }
-    let q = p + t * w - c;
-    // Coordinates of q in the (e1, e2) basis.
-    let (s, r) = (
-        q.cross(e2).dot(n) / n.length_squared(),
-        e1.cross(q).dot(n) / n.length_squared(),
-    );
-    ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&r)).then_some(t)
 }
 
 /// The part of a convex polygon with `n · (x − p) ≥ 0` (Sutherland–Hodgman).

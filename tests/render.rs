@@ -435,3 +435,67 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
     assert!(e.contains("bad.obj line 1"), "{e}");
     let _ = bad_obj;
 }
+
+#[test]
+fn the_bvh_finds_the_same_hits_as_a_linear_scan() {
+    use mcint::sampler::Sampler;
+    let u = SamplerKind::Uniform.build(9, 400, 7).unwrap();
+    let mut p = [0.0; 9];
+    let mut shapes = Vec::new();
+    for i in 0..400 {
+        u.point(i, &mut p);
+        let c = DVec3::new(p[0], p[1], p[2]) * 10.0 - 5.0;
+        shapes.push(if i % 2 == 0 {
+            Shape::Sphere {
+                center: c,
+                radius: 0.1 + 0.3 * p[3],
+            }
+        } else {
+            Shape::Triangle {
+                v: [
+                    c,
+                    c + DVec3::new(p[4], p[5], 0.0),
+                    c + DVec3::new(0.0, p[6], p[7] + 0.1),
+                ],
+            }
+        });
+    }
+    let grey = Material {
+        albedo: DVec3::splat(0.5),
+        emission: DVec3::ZERO,
+        two_sided: false,
+    };
+    let camera = Camera {
+        origin: DVec3::new(0.0, 0.0, 20.0),
+        look_at: DVec3::ZERO,
+        up: DVec3::Y,
+        fov: 40.0,
+    };
+    let scene = Scene::new(
+        camera,
+        shapes.clone(),
+        vec![grey; shapes.len()],
+        None,
+        Settings::default(),
+    )
+    .unwrap();
+    let dirs = SamplerKind::Uniform.build(2, 2000, 8).unwrap();
+    let mut d = [0.0; 2];
+    let mut hits = 0;
+    for i in 0..2000 {
+        dirs.point(i, &mut d);
+        let ray = Ray {
+            origin: DVec3::new(0.3, -0.2, 0.1),
+            dir: mcint::warp::square_to_uniform_sphere(d),
+        };
+        let brute = shapes
+            .iter()
+            .enumerate()
+            .filter_map(|(k, s)| s.intersect(&ray, f64::INFINITY).map(|h| (k, h.t)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let bvh = scene.intersect(&ray, f64::INFINITY).map(|(k, h)| (k, h.t));
+        assert_eq!(bvh, brute, "ray {i}");
+        hits += usize::from(brute.is_some());
+    }
+    assert!(hits > 100, "{hits} hits");
+}

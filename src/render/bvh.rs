@@ -1,7 +1,6 @@
 //! A bounding-volume hierarchy over shapes: median splits along the widest axis of the centroids.
 
 use super::geometry::{Bounds, Hit, Ray, Shape};
-use glam::DVec3;
 
 /// A node: leaves hold a range of `order`, inner nodes two children.
 #[derive(Clone, Debug)]
@@ -24,8 +23,6 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// Shape indices in leaf order.
     order: Vec<usize>,
-    /// The shapes prepared for intersection, in the caller's order.
-    prims: Vec<Prim>,
 }
 
 /// Shapes per leaf at most.
@@ -34,77 +31,12 @@ const LEAF: usize = 4;
 /// Up to this many shapes a linear scan beats the hierarchy.
 const LINEAR: usize = 32;
 
-/// A shape with what its intersection test needs precomputed.
-#[derive(Clone, Copy, Debug)]
-enum Prim {
-    /// A parallelogram: `n = e₁ × e₂`, and dual vectors with `q · w₁`, `q · w₂` the coordinates of
-    /// a point `corner + q` in the `(e₁, e₂)` basis.
-    Quad {
-        corner: DVec3,
-        n: DVec3,
-        unit_n: DVec3,
-        w1: DVec3,
-        w2: DVec3,
-    },
-    /// Any other shape, tested as is.
-    Other(Shape),
-}
-
-impl Prim {
-    fn new(s: &Shape) -> Prim {
-        match *s {
-            Shape::Quad {
-                corner,
-                edge1,
-                edge2,
-            } => {
-                let n = edge1.cross(edge2);
-                let n2 = n.length_squared();
-                Prim::Quad {
-                    corner,
-                    n,
-                    unit_n: n / n2.sqrt(),
-                    w1: edge2.cross(n) / n2,
-                    w2: n.cross(edge1) / n2,
-                }
-            }
-            other => Prim::Other(other),
-        }
-    }
-
-    #[inline(always)]
-    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        match self {
-            Prim::Quad {
-                corner,
-                n,
-                unit_n,
-                w1,
-                w2,
-            } => {
-                let denom = ray.dir.dot(*n);
-                let t = (*corner - ray.origin).dot(*n) / denom;
-                // NaN (a parallel ray) fails every comparison.
-                if !(t > super::geometry::EPSILON && t < t_max) {
-                    return None;
-                }
-                let q = ray.origin + t * ray.dir - *corner;
-                let (a, b) = (q.dot(*w1), q.dot(*w2));
-                ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b))
-                    .then_some(Hit { t, normal: *unit_n })
-            }
-            Prim::Other(s) => s.intersect(ray, t_max),
-        }
-    }
-}
-
 impl Bvh {
     /// Builds the hierarchy over `shapes`.
     pub fn new(shapes: &[Shape]) -> Self {
         let mut bvh = Bvh {
             nodes: Vec::new(),
             order: (0..shapes.len()).collect(),
-            prims: shapes.iter().map(Prim::new).collect(),
         };
         if !shapes.is_empty() {
             let bounds: Vec<Bounds> = shapes.iter().map(Shape::bounds).collect();
@@ -158,10 +90,10 @@ impl Bvh {
     }
 
     /// The nearest hit below `t_max`: `(shape index, hit)`.
-    pub fn intersect(&self, ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
-        if self.prims.len() <= LINEAR {
+    pub fn intersect(&self, shapes: &[Shape], ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
+        if shapes.len() <= LINEAR {
             let mut best = None;
-            for (i, p) in self.prims.iter().enumerate() {
+            for (i, p) in shapes.iter().enumerate() {
                 if let Some(h) = p.intersect(ray, t_max) {
                     t_max = h.t;
                     best = Some((i, h));
@@ -181,7 +113,7 @@ impl Bvh {
                         continue;
                     }
                     for &i in &self.order[*start..*end] {
-                        if let Some(h) = self.prims[i].intersect(ray, t_max) {
+                        if let Some(h) = shapes[i].intersect(ray, t_max) {
                             t_max = h.t;
                             best = Some((i, h));
                         }

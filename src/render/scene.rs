@@ -167,7 +167,7 @@ impl Scene {
     /// The nearest hit: `(shape, hit)`.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<(usize, Hit)> {
-        self.bvh.intersect(ray, t_max)
+        self.bvh.intersect(&self.shapes, ray, t_max)
     }
 
     /// The radiance emitted by shape `i` toward `w` from a point with geometric normal `n`.

@@ -200,15 +200,27 @@ pub fn discrepancy(
 
 /// `Σᵢ Σⱼ Πₖ term(xᵢₖ, xⱼₖ)` for a symmetric `term`: the diagonal plus twice the upper triangle,
 /// in parallel over `i` with a fixed reduction order per row.
+///
+/// The points are transposed to one column per dimension, so that for a fixed `i` the products
+/// over all `j > i` are built one dimension at a time over contiguous memory (vectorized).
 fn pair_sum(rows: &[&[f64]], term: impl Fn(f64, f64) -> f64 + Sync) -> f64 {
-    let product =
-        |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(&x, &y)| term(x, y)).product::<f64>();
-    let per_row: Vec<f64> = rows
-        .par_iter()
-        .enumerate()
-        .map(|(i, a)| {
-            let upper: f64 = rows[i + 1..].iter().map(|b| product(a, b)).sum();
-            product(a, a) + 2.0 * upper
+    let (n, d) = (rows.len(), rows.first().map_or(0, |r| r.len()));
+    let columns: Vec<Vec<f64>> = (0..d)
+        .map(|k| rows.iter().map(|r| r[k]).collect())
+        .collect();
+    let per_row: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map_init(Vec::new, |products: &mut Vec<f64>, i| {
+            let a = rows[i];
+            products.clear();
+            products.resize(n - i - 1, 1.0);
+            for (k, column) in columns.iter().enumerate() {
+                for (p, &b) in products.iter_mut().zip(&column[i + 1..]) {
+                    *p *= term(a[k], b);
+                }
+            }
+            let diagonal: f64 = a.iter().map(|&x| term(x, x)).product();
+            diagonal + 2.0 * products.iter().sum::<f64>()
         })
         .collect();
     per_row.iter().sum()

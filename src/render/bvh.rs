@@ -1,6 +1,6 @@
 //! A bounding-volume hierarchy over shapes: median splits along the widest axis of the centroids.
 
-use super::geometry::{Bounds, Hit, Ray, Shape};
+use super::geometry::{Bounds, Hit, QuadFrame, QuadPacks, Ray, Shape};
 
 /// A node: leaves hold a range of `order`, inner nodes two children.
 #[derive(Clone, Debug)]
@@ -23,6 +23,11 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// Shape indices in leaf order.
     order: Vec<usize>,
+    /// Quads prepared for intersection (`None` for other shapes).
+    quads: Vec<Option<QuadFrame>>,
+    /// For small scenes: every quad, packed four at a time, and the other shapes.
+    packed: QuadPacks,
+    rest: Vec<usize>,
 }
 
 /// Shapes per leaf at most.
@@ -37,7 +42,30 @@ impl Bvh {
         let mut bvh = Bvh {
             nodes: Vec::new(),
             order: (0..shapes.len()).collect(),
+            quads: shapes
+                .iter()
+                .map(|s| match *s {
+                    Shape::Quad {
+                        corner,
+                        edge1,
+                        edge2,
+                    } => Some(QuadFrame::new(corner, edge1, edge2)),
+                    _ => None,
+                })
+                .collect(),
+            packed: QuadPacks::default(),
+            rest: Vec::new(),
         };
+        let quads: Vec<(usize, QuadFrame)> = bvh
+            .quads
+            .iter()
+            .enumerate()
+            .filter_map(|(i, q)| q.map(|q| (i, q)))
+            .collect();
+        bvh.packed = QuadPacks::new(&quads);
+        bvh.rest = (0..shapes.len())
+            .filter(|&i| bvh.quads[i].is_none())
+            .collect();
         if !shapes.is_empty() {
             let bounds: Vec<Bounds> = shapes.iter().map(Shape::bounds).collect();
             bvh.build(&bounds, 0, shapes.len());
@@ -89,12 +117,27 @@ impl Bvh {
         index
     }
 
+    /// Shape `i`'s hit, through its prepared form where it has one.
+    #[inline(always)]
+    fn hit(&self, shapes: &[Shape], i: usize, ray: &Ray, t_max: f64) -> Option<Hit> {
+        match &self.quads[i] {
+            Some(q) => q.intersect(ray, t_max),
+            None => shapes[i].intersect(ray, t_max),
+        }
+    }
+
     /// The nearest hit below `t_max`: `(shape index, hit)`.
     pub fn intersect(&self, shapes: &[Shape], ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
         if shapes.len() <= LINEAR {
             let mut best = None;
-            for (i, p) in shapes.iter().enumerate() {
-                if let Some(h) = p.intersect(ray, t_max) {
+            if let Some((lane, t)) = self.packed.nearest(ray, t_max) {
+                let i = self.packed.shape(lane);
+                let normal = self.quads[i].expect("packed lanes are quads").normal();
+                t_max = t;
+                best = Some((i, Hit { t, normal }));
+            }
+            for &i in &self.rest {
+                if let Some(h) = shapes[i].intersect(ray, t_max) {
                     t_max = h.t;
                     best = Some((i, h));
                 }
@@ -113,7 +156,7 @@ impl Bvh {
                         continue;
                     }
                     for &i in &self.order[*start..*end] {
-                        if let Some(h) = shapes[i].intersect(ray, t_max) {
+                        if let Some(h) = self.hit(shapes, i, ray, t_max) {
                             t_max = h.t;
                             best = Some((i, h));
                         }

@@ -102,9 +102,145 @@ impl Bounds {
     }
 }
 
+/// A parallelogram prepared for intersection: its normal `n = e₁ × e₂`, and the dual vectors
+/// `w₁ = (e₂ × n)/|n|²`, `w₂ = (n × e₁)/|n|²`, for which `q · w₁` and `q · w₂` are the coordinates
+/// of `corner + q` in the `(e₁, e₂)` basis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuadFrame {
+    corner: DVec3,
+    n: DVec3,
+    unit_n: DVec3,
+    w1: DVec3,
+    w2: DVec3,
+}
+
+impl QuadFrame {
+    /// The frame of `corner + s·edge1 + t·edge2`.
+    pub fn new(corner: DVec3, edge1: DVec3, edge2: DVec3) -> Self {
+        let n = edge1.cross(edge2);
+        let n2 = n.length_squared();
+        QuadFrame {
+            corner,
+            n,
+            unit_n: n / n2.sqrt(),
+            w1: edge2.cross(n) / n2,
+            w2: n.cross(edge1) / n2,
+        }
+    }
+
+    /// The unit normal.
+    pub fn normal(&self) -> DVec3 {
+        self.unit_n
+    }
+
+    /// The hit with `EPSILON < t < t_max`, if any.
+    #[inline(always)]
+    pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+        let t = (self.corner - ray.origin).dot(self.n) / ray.dir.dot(self.n);
+        // A parallel ray gives ±∞ or NaN, which fail the comparison.
+        if !(t > EPSILON && t < t_max) {
+            return None;
+        }
+        let q = ray.origin + t * ray.dir - self.corner;
+        let (a, b) = (q.dot(self.w1), q.dot(self.w2));
+        ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(Hit {
+            t,
+            normal: self.unit_n,
+        })
+    }
+}
+
+/// Quads tested four at a time: the [`QuadFrame`] of each, stored component-wise in packs of
+/// four lanes so that one ray meets a pack in straight-line vector code. Padding lanes have a
+/// zero normal (their `t` is NaN and never hits).
+#[derive(Clone, Debug, Default)]
+pub struct QuadPacks {
+    packs: Vec<QuadPack>,
+    /// The caller's index of each lane's quad.
+    index: Vec<usize>,
+}
+
+/// Four quads, component-wise: corner, normal, dual vectors, unit normal.
+#[derive(Clone, Copy, Debug, Default)]
+struct QuadPack {
+    c: [[f64; 4]; 3],
+    n: [[f64; 4]; 3],
+    w1: [[f64; 4]; 3],
+    w2: [[f64; 4]; 3],
+}
+
+impl QuadPacks {
+    /// Packs `quads`, each with the caller's index.
+    pub fn new(quads: &[(usize, QuadFrame)]) -> Self {
+        let mut packs = vec![QuadPack::default(); quads.len().div_ceil(4)];
+        for (k, (_, q)) in quads.iter().enumerate() {
+            let (p, l) = (&mut packs[k / 4], k % 4);
+            for axis in 0..3 {
+                p.c[axis][l] = q.corner[axis];
+                p.n[axis][l] = q.n[axis];
+                p.w1[axis][l] = q.w1[axis];
+                p.w2[axis][l] = q.w2[axis];
+            }
+        }
+        QuadPacks {
+            packs,
+            index: quads.iter().map(|(i, _)| *i).collect(),
+        }
+    }
+
+    /// The nearest hit below `t_max` among the packed quads: `(lane, t)`.
+    #[inline]
+    pub fn nearest(&self, ray: &Ray, mut t_max: f64) -> Option<(usize, f64)> {
+        let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
+        let mut best = None;
+        for (k, p) in self.packs.iter().enumerate() {
+            // Each step over the four lanes at once (one AVX2 register of doubles).
+            let (mut num, mut den) = ([0.0f64; 4], [0.0f64; 4]);
+            for axis in 0..3 {
+                for l in 0..4 {
+                    num[l] += (p.c[axis][l] - o[axis]) * p.n[axis][l];
+                    den[l] += d[axis] * p.n[axis][l];
+                }
+            }
+            let mut t = [0.0f64; 4];
+            for l in 0..4 {
+                t[l] = num[l] / den[l];
+            }
+            let (mut u, mut v) = ([0.0f64; 4], [0.0f64; 4]);
+            for axis in 0..3 {
+                for l in 0..4 {
+                    let q = o[axis] + t[l] * d[axis] - p.c[axis][l];
+                    u[l] += q * p.w1[axis][l];
+                    v[l] += q * p.w2[axis][l];
+                }
+            }
+            for l in 0..4 {
+                let inside = u[l] >= 0.0 && u[l] <= 1.0 && v[l] >= 0.0 && v[l] <= 1.0;
+                t[l] = if inside && t[l] > EPSILON {
+                    t[l]
+                } else {
+                    f64::INFINITY
+                };
+            }
+            for (l, &tl) in t.iter().enumerate() {
+                if tl < t_max {
+                    t_max = tl;
+                    best = Some((4 * k + l, tl));
+                }
+            }
+        }
+        best
+    }
+
+    /// The caller's index of `lane`.
+    pub fn shape(&self, lane: usize) -> usize {
+        self.index[lane]
+    }
+}
+
 impl Shape {
     /// The nearest hit with `EPSILON < t < t_max`.
-    #[inline]
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
         let (o, d) = (ray.origin, ray.dir);
         let valid = |t: f64| t > EPSILON && t < t_max;
@@ -127,24 +263,7 @@ impl Shape {
                 corner,
                 edge1,
                 edge2,
-            } => {
-                let n = edge1.cross(edge2);
-                let denom = d.dot(n);
-                if denom == 0.0 {
-                    return None;
-                }
-                let t = (corner - o).dot(n) / denom;
-                if !valid(t) {
-                    return None;
-                }
-                let q = o + t * d - corner;
-                let n2 = n.length_squared();
-                let (a, b) = (q.cross(edge2).dot(n) / n2, edge1.cross(q).dot(n) / n2);
-                ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then(|| Hit {
-                    t,
-                    normal: n / n2.sqrt(),
-                })
-            }
+            } => QuadFrame::new(corner, edge1, edge2).intersect(ray, t_max),
             Shape::Disk {
                 center,
                 normal,

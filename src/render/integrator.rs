@@ -120,6 +120,8 @@ const DIMS_PER_BOUNCE: usize = 6;
 struct PixelSamples {
     spp: usize,
     table: Vec<f64>,
+    /// One design's points in their own order.
+    scratch: Vec<f64>,
     filled: Vec<bool>,
     pixel: u64,
 }
@@ -129,6 +131,7 @@ impl PixelSamples {
         PixelSamples {
             spp,
             table: vec![0.0; pairs * spp * 2],
+            scratch: vec![0.0; spp * 2],
             filled: vec![false; pairs],
             pixel: 0,
         }
@@ -149,16 +152,17 @@ impl PixelSamples {
             .sampler
             .build_scrambled(2, spp as u64, key, scramble)
             .expect("the design was checked before rendering");
-        let mut p = [0.0; 2];
-        for s in 0..spp {
-            // The film pair keeps its order; the others are shuffled against it.
+        // The whole design by the fast block path, then shuffled into place: the film pair keeps
+        // its order, the others are permuted against it.
+        design.fill(0, &mut self.scratch);
+        let table = &mut self.table[k * spp * 2..(k + 1) * spp * 2];
+        for (s, out) in table.chunks_exact_mut(2).enumerate() {
             let i = if k == 0 {
-                s as u32
+                s
             } else {
-                permute(s as u32, spp as u64, key as u32)
+                permute(s as u32, spp as u64, key as u32) as usize
             };
-            design.point(u64::from(i), &mut p);
-            self.table[(k * spp + s) * 2..(k * spp + s) * 2 + 2].copy_from_slice(&p);
+            out.copy_from_slice(&self.scratch[2 * i..2 * i + 2]);
         }
         self.filled[k] = true;
     }

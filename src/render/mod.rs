@@ -16,7 +16,7 @@ mod integrator;
 mod scene;
 
 pub use camera::{Camera, CameraRays};
-pub use geometry::{Bounds, Hit, Ray, Shape};
+pub use geometry::{Bounds, Hit, QuadFrame, QuadPacks, Ray, Shape};
 pub use image::{Image, ImageError};
 pub use integrator::{LightStrategy, Render, RenderError, RenderOptions, irradiance_at, render};
 pub use scene::{

@@ -85,6 +85,18 @@ impl Sobol {
 /// The Joe–Kuo table is parsed once per process (the 1000-dimension table when it suffices);
 /// each call then lays out the numbers for its own dimension.
 fn directions(dim: usize) -> Arc<[u32]> {
+    // Small dimensions are laid out once per process and shared (renderers build a 2-D design
+    // per pixel and dimension pair).
+    const SHARED: usize = 16;
+    static LAID_OUT: [OnceLock<Arc<[u32]>>; SHARED + 1] = [const { OnceLock::new() }; SHARED + 1];
+    if dim <= SHARED {
+        return Arc::clone(LAID_OUT[dim].get_or_init(|| lay_out(dim)));
+    }
+    lay_out(dim)
+}
+
+/// The direction table of `dim` dimensions in this sampler's layout.
+fn lay_out(dim: usize) -> Arc<[u32]> {
     use sobol::params::JoeKuoD6;
     static STANDARD: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
     static EXTENDED: OnceLock<Vec<Vec<u32>>> = OnceLock::new();

@@ -57,30 +57,44 @@ pub(crate) fn permute(mut i: u32, len: u64, key: u32) -> u32 {
     } else {
         (u64::MAX >> (len - 1).leading_zeros()) as u32
     };
-    let p = key;
     loop {
-        i ^= p;
-        i = i.wrapping_mul(0xe170_893d);
-        i ^= p >> 16;
-        i ^= (i & w) >> 4;
-        i ^= p >> 8;
-        i = i.wrapping_mul(0x0929_eb3f);
-        i ^= p >> 23;
-        i ^= (i & w) >> 1;
-        i = i.wrapping_mul(1 | p >> 27);
-        i = i.wrapping_mul(0x6935_fa69);
-        i ^= (i & w) >> 11;
-        i = i.wrapping_mul(0x74dc_b303);
-        i ^= (i & w) >> 2;
-        i = i.wrapping_mul(0x9e50_1cc3);
-        i ^= (i & w) >> 2;
-        i = i.wrapping_mul(0xc860_a3df);
-        i &= w;
-        i ^= i >> 5;
+        i = permute_round(i, w, key);
         if u64::from(i) < len {
-            return ((u64::from(i) + u64::from(p)) % len) as u32;
+            return ((u64::from(i) + u64::from(key)) % len) as u32;
         }
     }
+}
+
+/// Element `i` of the permutation of [`permute`] when `len` is a power of two: one round, no
+/// cycle walking and no division, so loops over `i` vectorize. `len = 2^k ≤ 2^32`.
+#[inline(always)]
+pub(crate) fn permute_pow2(i: u32, len: u64, key: u32) -> u32 {
+    debug_assert!(len.is_power_of_two() && len <= 1 << 32);
+    let w = (len - 1) as u32;
+    permute_round(i, w, key).wrapping_add(key) & w
+}
+
+/// One round of Kensler's bijective hash on `0..=w` (`w` all ones below some bit).
+#[inline(always)]
+fn permute_round(mut i: u32, w: u32, p: u32) -> u32 {
+    i ^= p;
+    i = i.wrapping_mul(0xe170_893d);
+    i ^= p >> 16;
+    i ^= (i & w) >> 4;
+    i ^= p >> 8;
+    i = i.wrapping_mul(0x0929_eb3f);
+    i ^= p >> 23;
+    i ^= (i & w) >> 1;
+    i = i.wrapping_mul(1 | p >> 27);
+    i = i.wrapping_mul(0x6935_fa69);
+    i ^= (i & w) >> 11;
+    i = i.wrapping_mul(0x74dc_b303);
+    i ^= (i & w) >> 2;
+    i = i.wrapping_mul(0x9e50_1cc3);
+    i ^= (i & w) >> 2;
+    i = i.wrapping_mul(0xc860_a3df);
+    i &= w;
+    i ^ (i >> 5)
 }
 
 /// A hash-based nested uniform (Owen) scramble in base 2 of a bit-reversed 32-bit value
@@ -114,6 +128,9 @@ mod tests {
                     let j = permute(i, len, key) as usize;
                     assert!(!seen[j], "len {len} key {key}: {j} hit twice");
                     seen[j] = true;
+                    if len.is_power_of_two() {
+                        assert_eq!(permute_pow2(i, len, key), j as u32);
+                    }
                 }
             }
         }

@@ -1,6 +1,6 @@
 //! Latin hypercube sampling.
 
-use super::hash::{permute, splitmix, stream_key, unit_f64};
+use super::hash::{permute, permute_pow2, splitmix, stream_key, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
 
 /// `n` points such that in every dimension each interval `[k/n, (k+1)/n)` holds exactly one.
@@ -67,6 +67,29 @@ impl Sampler for LatinHypercube {
 
     fn num_points(&self) -> u64 {
         self.n
+    }
+
+    fn fill(&self, start: u64, out: &mut [f64]) {
+        let d = self.dim;
+        if !self.n.is_power_of_two() {
+            for (k, p) in out.chunks_exact_mut(d).enumerate() {
+                self.point(start + k as u64, p);
+            }
+            return;
+        }
+        // Power-of-two designs: one hash round per stratum, column by column, so the loop
+        // over points has no data-dependent exit and vectorizes.
+        let rows = out.len() / d;
+        // 1/n is exact for n = 2^k: the same values as dividing, without the division.
+        let inv_n = 1.0 / self.n_f64;
+        for (j, &key) in self.keys.iter().enumerate() {
+            for k in 0..rows {
+                let index = start + k as u64;
+                let stratum = permute_pow2(index as u32, self.n, key);
+                let u = unit_f64(splitmix(self.jitter_key, index * d as u64 + j as u64));
+                out[k * d + j] = ((f64::from(stratum) + u) * inv_n).min(ONE_MINUS_EPSILON);
+            }
+        }
     }
 
     fn point(&self, index: u64, out: &mut [f64]) {

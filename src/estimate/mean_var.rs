@@ -71,11 +71,9 @@ impl MeanVar {
             return MeanVar::new();
         }
         let n = values.len() as f64;
-        let m = values.iter().sum::<f64>() / n;
-        let (sum_d, sum_d2) = values.iter().fold((0.0, 0.0), |(s, s2), &x| {
-            let d = x - m;
-            (s + d, s2 + d * d)
-        });
+        let m = lanes_sum(values, |x| x) / n;
+        let sum_d = lanes_sum(values, |x| x - m);
+        let sum_d2 = lanes_sum(values, |x| (x - m) * (x - m));
         MeanVar {
             count: values.len() as u64,
             mean: m + sum_d / n,
@@ -193,6 +191,21 @@ impl MeanVar {
             dof: self.count - 1,
         })
     }
+}
+
+/// `Σ f(xᵢ)` with eight interleaved partial sums (combined pairwise at the end): no long
+/// chain of dependent additions, so the loop vectorizes, and the order is fixed.
+#[inline]
+fn lanes_sum(values: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let chunks = values.chunks_exact(8);
+    let tail: f64 = chunks.remainder().iter().map(|&x| f(x)).sum();
+    for c in chunks {
+        for (a, &x) in acc.iter_mut().zip(c) {
+            *a += f(x);
+        }
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
 }
 
 impl FromIterator<f64> for MeanVar {

@@ -115,6 +115,8 @@ pub struct BoxDomain {
     volume: f64,
     /// `1/volume`, the density, kept so that sampling does not divide.
     density: f64,
+    /// Whether this is the unit cube, where `x = u`.
+    unit: bool,
 }
 
 impl BoxDomain {
@@ -142,6 +144,7 @@ impl BoxDomain {
         Ok(BoxDomain {
             volume,
             density: 1.0 / volume,
+            unit: lo.iter().all(|&a| a == 0.0) && width.iter().all(|&w| w == 1.0),
             lo,
             width,
         })
@@ -165,8 +168,12 @@ impl Proposal for BoxDomain {
 
     #[inline]
     fn sample(&self, u: &[f64], x: &mut [f64]) -> f64 {
-        for ((x, &u), (&lo, &w)) in x.iter_mut().zip(u).zip(self.lo.iter().zip(&self.width)) {
-            *x = lo + w * u;
+        if self.unit {
+            x.copy_from_slice(u);
+        } else {
+            for ((x, &u), (&lo, &w)) in x.iter_mut().zip(u).zip(self.lo.iter().zip(&self.width)) {
+                *x = lo + w * u;
+            }
         }
         self.density
     }

@@ -425,7 +425,7 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
             .to_string()
             .contains("cornell, furnace, disk, edge")
     );
-    let bad_obj = scene_file("bad.obj", "v 0 0\nf 1 2 3\n");
+    scene_file("bad.obj", "v 0 0\nf 1 2 3\n");
     let text = format!(
         "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"mesh\"\nfile = \"bad.obj\"\nmaterial = \"a\"\n"
     );
@@ -433,7 +433,6 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("bad.obj line 1"), "{e}");
-    let _ = bad_obj;
 }
 
 #[test]

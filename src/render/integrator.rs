@@ -467,10 +467,10 @@ pub fn irradiance_at(
     samples: u64,
     seed: u64,
 ) -> Result<(f64, f64), SamplerError> {
-    let design = sampler.build(4, samples, seed)?;
+    let design = sampler.build(5, samples, seed)?;
     let frame = Frame::new(n);
     let origin = p + n * 1e-9;
-    let mut u = [0.0; 4];
+    let mut u = [0.0; 5];
     let values: Vec<f64> = (0..samples)
         .map(|i| {
             design.point(i, &mut u);
@@ -498,7 +498,7 @@ pub fn irradiance_at(
                 }
             }
             if strategy != LightStrategy::Light {
-                let dir = frame.to_world(square_to_cosine_hemisphere([u[3], u[2]]));
+                let dir = frame.to_world(square_to_cosine_hemisphere([u[3], u[4]]));
                 let cos = dir.dot(n);
                 if let Some((s, h)) = scene.intersect(&Ray { origin, dir }, f64::INFINITY) {
                     let le = scene.emitted(s, h.normal, -dir).x;

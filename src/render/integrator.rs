@@ -454,7 +454,9 @@ fn trace(
 /// `E(p, n)` at a surface point of `scene` with visibility, by the renderer's own light
 /// sampling or cosine sampling: the irradiance integral of the warps issue inside a scene.
 ///
-/// Returns the estimate and its standard error from `n` iid-or-QMC samples of `sampler`.
+/// Returns the estimate from `samples` 5-D points of `sampler` (light point, light choice, cosine
+/// direction) and the iid standard error of their mean — an honest error bar for
+/// `SamplerKind::Uniform`; for QMC designs replicate with several seeds instead.
 ///
 /// # Errors
 /// A design the sampler rejects.

@@ -4,6 +4,9 @@ use super::hash::{owen_scramble_reversed, splitmix, stream_key};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
 use std::sync::{Arc, OnceLock};
 
+/// The widest group of dimensions filled together, and the padding of the tables.
+const PAD: usize = 64;
+
 /// `2^-32`, the resolution of 32-bit Sobol coordinates.
 const INV_2_32: f64 = 1.0 / 4_294_967_296.0;
 
@@ -67,7 +70,11 @@ impl Sobol {
             dim,
             n,
             directions: directions(dim),
-            keys: scramble.then(|| (0..dim).map(|j| splitmix(key, j as u64) as u32).collect()),
+            keys: scramble.then(|| {
+                (0..dim + PAD)
+                    .map(|j| splitmix(key, j as u64) as u32)
+                    .collect()
+            }),
         })
     }
 
@@ -113,7 +120,8 @@ fn lay_out(dim: usize) -> Arc<[u32]> {
             )
         })
     };
-    let mut out = vec![0u32; 32 * dim];
+    // Padded by PAD zeros, so that fixed-width groups may read past the last dimension.
+    let mut out = vec![0u32; 32 * dim + PAD];
     for (j, column) in table[..dim].iter().enumerate() {
         for (bit, &v) in column.iter().enumerate() {
             out[bit * dim + j] = v.reverse_bits();
@@ -147,46 +155,65 @@ impl Sampler for Sobol {
     }
 
     fn fill(&self, start: u64, out: &mut [f64]) {
+        debug_assert!(out.len() % self.dim == 0);
+        // Columns go in groups of at most PAD dimensions, each group through fixed-width lanes
+        // (the smallest width that holds it), so that its XOR, scramble and conversion are
+        // straight-line vector code; lanes past the group's end compute on padding and are not
+        // stored.
+        for j0 in (0..self.dim).step_by(PAD) {
+            match self.dim - j0 {
+                1..=2 => self.fill_group::<2>(start, out, j0),
+                3..=4 => self.fill_group::<4>(start, out, j0),
+                5..=8 => self.fill_group::<8>(start, out, j0),
+                9..=16 => self.fill_group::<16>(start, out, j0),
+                17..=32 => self.fill_group::<32>(start, out, j0),
+                _ => self.fill_group::<PAD>(start, out, j0),
+            }
+        }
+    }
+}
+
+impl Sobol {
+    /// Dimensions `j0 .. j0 + min(W, d − j0)` of points `start, start + 1, …`. The state is the
+    /// bit-reversed, unscrambled coordinates; consecutive Gray codes differ in the bit at the
+    /// trailing zeros of the index: one XOR per coordinate.
+    #[inline(always)]
+    fn fill_group<const W: usize>(&self, start: u64, out: &mut [f64], j0: usize) {
         let d = self.dim;
-        debug_assert!(out.len() % d == 0);
-        // Columns are processed in groups of up to GROUP dimensions so that the state (the
-        // bit-reversed, unscrambled coordinates) lives on the stack. Consecutive Gray codes
-        // differ in the bit at the trailing zeros of the index: one XOR per coordinate.
-        const GROUP: usize = 64;
-        let mut state = [0u32; GROUP];
-        for j0 in (0..d).step_by(GROUP) {
-            let w = GROUP.min(d - j0);
-            let state = &mut state[..w];
-            state.fill(0);
-            let mut g = start ^ (start >> 1);
-            while g != 0 {
-                let row = g.trailing_zeros() as usize * d + j0;
-                for (s, &v) in state.iter_mut().zip(&self.directions[row..row + w]) {
-                    *s ^= v;
-                }
-                g &= g - 1;
+        let w = W.min(d - j0);
+        let lanes = |offset: usize| -> &[u32; W] {
+            self.directions[offset..offset + W]
+                .try_into()
+                .expect("the table is padded")
+        };
+        let mut state = [0u32; W];
+        let mut g = start ^ (start >> 1);
+        while g != 0 {
+            let v = lanes(g.trailing_zeros() as usize * d + j0);
+            state.iter_mut().zip(v).for_each(|(s, v)| *s ^= v);
+            g &= g - 1;
+        }
+        let keys: Option<&[u32; W]> = self
+            .keys
+            .as_ref()
+            .map(|k| k[j0..j0 + W].try_into().expect("padded keys"));
+        for (k, row) in out.chunks_exact_mut(d).enumerate() {
+            if k > 0 {
+                let v = lanes((start + k as u64).trailing_zeros() as usize * d + j0);
+                state.iter_mut().zip(v).for_each(|(s, v)| *s ^= v);
             }
-            for (k, row) in out.chunks_exact_mut(d).enumerate() {
-                if k > 0 {
-                    let bit = (start + k as u64).trailing_zeros() as usize * d + j0;
-                    for (s, &v) in state.iter_mut().zip(&self.directions[bit..bit + w]) {
-                        *s ^= v;
-                    }
-                }
-                let row = &mut row[j0..j0 + w];
-                match &self.keys {
-                    Some(keys) => {
-                        for ((x, &s), &key) in row.iter_mut().zip(&*state).zip(&keys[j0..j0 + w]) {
-                            *x = to_unit(owen_scramble_reversed(s, key));
-                        }
-                    }
-                    None => {
-                        for (x, &s) in row.iter_mut().zip(&*state) {
-                            *x = to_unit(s);
-                        }
-                    }
-                }
+            let mut x = [0.0f64; W];
+            match keys {
+                Some(keys) => x
+                    .iter_mut()
+                    .zip(&state)
+                    .zip(keys)
+                    .for_each(|((x, &s), &key)| {
+                        *x = to_unit(owen_scramble_reversed(s, key));
+                    }),
+                None => x.iter_mut().zip(&state).for_each(|(x, &s)| *x = to_unit(s)),
             }
+            row[j0..j0 + w].copy_from_slice(&x[..w]);
         }
     }
 }

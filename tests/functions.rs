@@ -88,6 +88,9 @@ fn bad_parameters_are_errors() {
     assert!(TestFunction::new(Family::Gaussian, 2, &[-1.0], &[0.5]).is_err());
     assert!(TestFunction::new(Family::Gaussian, 2, &[1.0], &[1.5]).is_err());
     assert!(TestFunction::new(Family::Oscillatory, 2, &[f64::NAN], &[0.5]).is_err());
+    // No parameters: the family's defaults in every dimension.
+    let d = TestFunction::new(Family::ProductPeak, 3, &[], &[]).unwrap();
+    assert_eq!((d.a(), d.u()), (&[5.0; 3][..], &[0.5; 3][..]));
     let e = "genz".parse::<Family>().unwrap_err().to_string();
     assert!(e.contains(
         "oscillatory, product-peak, corner-peak, gaussian, continuous, discontinuous, keister"

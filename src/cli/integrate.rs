@@ -90,17 +90,7 @@ pub const STATE_FORMAT: &str = "mcint-integral-state/1";
 
 pub fn run(args: Args) -> CliResult {
     let start = Instant::now();
-    let a = if args.a.is_empty() {
-        vec![args.function.default_a()]
-    } else {
-        args.a.clone()
-    };
-    let u = if args.u.is_empty() {
-        vec![0.5]
-    } else {
-        args.u.clone()
-    };
-    let f = TestFunction::new(args.function, args.dim, &a, &u)?;
+    let f = TestFunction::new(args.function, args.dim, &args.a, &args.u)?;
     let cube = BoxDomain::unit(args.dim)?;
     let mut integrator = args.sampler.integrator(args.samples, args.replicates);
     if args.count_nonfinite {
@@ -114,16 +104,8 @@ pub fn run(args: Args) -> CliResult {
             problem: Problem {
                 function: args.function.to_string(),
                 dim: args.dim,
-                a: if a.len() == 1 {
-                    vec![a[0]; args.dim]
-                } else {
-                    a
-                },
-                u: if u.len() == 1 {
-                    vec![u[0]; args.dim]
-                } else {
-                    u
-                },
+                a: f.a().to_vec(),
+                u: f.u().to_vec(),
                 sampler: args.sampler.sampler,
                 scramble: integrator.get_scramble(),
             },

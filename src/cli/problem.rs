@@ -102,17 +102,7 @@ impl ProblemArgs {
                             Family::ALL.map(Family::name).join(", ")
                         )
                     })?;
-                    let a = if self.a.is_empty() {
-                        vec![family.default_a()]
-                    } else {
-                        self.a.clone()
-                    };
-                    let u = if self.u.is_empty() {
-                        vec![0.5]
-                    } else {
-                        self.u.clone()
-                    };
-                    let f = TestFunction::new(family, self.dim, &a, &u)?;
+                    let f = TestFunction::new(family, self.dim, &self.a, &self.u)?;
                     let exact = f.exact();
                     let dim = self.dim;
                     (

@@ -160,8 +160,15 @@ pub struct TestFunction {
 }
 
 /// `v` with one entry per dimension: a single value is repeated.
-fn per_dim(name: &'static str, v: &[f64], dim: usize) -> Result<Vec<f64>, FunctionError> {
+/// An empty `v` means `default` in every dimension.
+fn per_dim(
+    name: &'static str,
+    v: &[f64],
+    default: f64,
+    dim: usize,
+) -> Result<Vec<f64>, FunctionError> {
     match v.len() {
+        0 => Ok(vec![default; dim]),
         1 => Ok(vec![v[0]; dim]),
         n if n == dim => Ok(v.to_vec()),
         got => Err(FunctionError::ParameterLength { name, got, dim }),
@@ -169,7 +176,8 @@ fn per_dim(name: &'static str, v: &[f64], dim: usize) -> Result<Vec<f64>, Functi
 }
 
 impl TestFunction {
-    /// `family` in `dim` dimensions with parameters `a` and `u` (each 1 value or `dim` values).
+    /// `family` in `dim` dimensions with parameters `a` and `u`, each 1 value (for every
+    /// dimension), `dim` values, or none for the defaults ([`Family::default_a`], `u = ½`).
     ///
     /// # Errors
     /// Dimension 0, parameter lists of the wrong length, non-finite parameters, `u` outside
@@ -179,8 +187,8 @@ impl TestFunction {
         if dim == 0 {
             return Err(FunctionError::ZeroDimension);
         }
-        let a = per_dim("a", a, dim)?;
-        let u = per_dim("u", u, dim)?;
+        let a = per_dim("a", a, family.default_a(), dim)?;
+        let u = per_dim("u", u, 0.5, dim)?;
         if a.iter().chain(&u).any(|x| !x.is_finite()) {
             return Err(FunctionError::BadParameter("a and u must be finite".into()));
         }
@@ -214,6 +222,16 @@ impl TestFunction {
     /// The dimension.
     pub fn dim(&self) -> usize {
         self.a.len()
+    }
+
+    /// The parameters `a`, one per dimension.
+    pub fn a(&self) -> &[f64] {
+        &self.a
+    }
+
+    /// The offsets `u`, one per dimension.
+    pub fn u(&self) -> &[f64] {
+        &self.u
     }
 
     /// `f(x)` for `x ∈ [0, 1]^d`.

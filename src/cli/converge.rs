@@ -112,7 +112,8 @@ pub fn study(
 }
 
 /// The text table of a study.
-pub fn print_table(curves: &[SamplerCurve]) {
+/// The fitted slopes beside theory, one line per sampler.
+pub fn print_slopes(curves: &[SamplerCurve]) {
     println!("{:<11} {:>16} {:>8}", "sampler", "fitted slope", "theory");
     for c in curves {
         println!(
@@ -123,6 +124,11 @@ pub fn print_table(curves: &[SamplerCurve]) {
             c.theory_slope
         );
     }
+}
+
+/// The slopes, then every row of every curve.
+pub fn print_table(curves: &[SamplerCurve]) {
+    print_slopes(curves);
     println!();
     println!(
         "{:<11} {:>9} {:>12} {:>15}",

@@ -61,16 +61,7 @@ fn convergence(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::er
         let csv = args.out.join(format!("{file}.csv"));
         println!("\nconvergence, {} (32 replicates per N):\n", p.name);
         let curves = converge::study(&p, &study, &png, Some(&csv), quiet)?;
-        println!("{:<11} {:>16} {:>8}", "sampler", "fitted slope", "theory");
-        for c in &curves {
-            println!(
-                "{:<11} {:>9.3} ± {:<5.3} {:>7.3}",
-                c.sampler.name(),
-                c.slope,
-                c.slope_std_error,
-                c.theory_slope
-            );
-        }
+        converge::print_slopes(&curves);
         written.extend([png, csv]);
     }
     Ok(written)

@@ -236,7 +236,7 @@ fn every_sampler_passes_a_chi_square_uniformity_test() {
 
 #[test]
 fn fill_equals_point_in_any_order() {
-    for dim in [1usize, 3, 70] {
+    for dim in [1usize, 2, 3, 12, 70] {
         let n = if dim == 70 { 1 } else { 4096 };
         for s in SamplerKind::ALL.into_iter().flat_map(|k| {
             let mut v = vec![k.build(dim, n, 5).unwrap()];

@@ -36,6 +36,7 @@ impl Heuristic {
     fn h(self, q: f64) -> f64 {
         match self {
             Heuristic::Balance => q,
+            Heuristic::Power(2.0) => q * q,
             Heuristic::Power(beta) => q.powf(beta),
         }
     }

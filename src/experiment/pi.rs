@@ -39,14 +39,20 @@ pub fn count_inside(sampler: &(impl Sampler + ?Sized)) -> u64 {
                 let m = (BLOCK as u64).min(end - i) as usize;
                 let pts = &mut buf[..2 * m];
                 sampler.fill(i, pts);
-                inside += pts
-                    .chunks_exact(2)
-                    .map(|p| u64::from(p[0] * p[0] + p[1] * p[1] < 1.0))
-                    .sum::<u64>();
+                inside += count_in_disk(pts);
                 i += m as u64;
             }
             inside
         })
+        .sum()
+}
+
+/// The number of points `(x, y)` of the interleaved `pts` with `x² + y² < 1`: one vector loop,
+/// compiled for AVX-512 as well and chosen at run time.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn count_in_disk(pts: &[f64]) -> u64 {
+    pts.chunks_exact(2)
+        .map(|p| u64::from(p[0] * p[0] + p[1] * p[1] < 1.0))
         .sum()
 }
 

@@ -150,92 +150,107 @@ impl QuadFrame {
     }
 }
 
-/// Quads tested four at a time: the [`QuadFrame`] of each, stored component-wise in packs of
-/// four lanes so that one ray meets a pack in straight-line vector code. Padding lanes have a
-/// zero normal (their `t` is NaN and never hits).
+/// Quads tested together: the [`QuadFrame`] of each, stored component-wise (structure of
+/// arrays, padded to a multiple of [`QuadPacks::LANES`]) so that one ray meets all of them in a
+/// single loop the compiler turns into vector code. Padding lanes have a zero normal (their `t`
+/// is NaN and never hits).
 #[derive(Clone, Debug, Default)]
 pub struct QuadPacks {
-    packs: Vec<QuadPack>,
-    /// The caller's index of each lane's quad.
+    /// `[corner, n, w1, w2]`, each as `[x, y, z]` component arrays of the padded length.
+    columns: [[Vec<f64>; 3]; 4],
+    /// The caller's index of each quad.
     index: Vec<usize>,
 }
 
-/// Four quads, component-wise: corner, normal, dual vectors, unit normal.
-#[derive(Clone, Copy, Debug, Default)]
-struct QuadPack {
-    c: [[f64; 4]; 3],
-    n: [[f64; 4]; 3],
-    w1: [[f64; 4]; 3],
-    w2: [[f64; 4]; 3],
-}
-
 impl QuadPacks {
-    /// Packs `quads`, each with the caller's index.
+    /// The padding granule: one AVX-512 register of doubles, two AVX2 ones.
+    pub const LANES: usize = 8;
+    /// The most quads one set holds (the ray's `t` values live in a stack array of this size).
+    pub const MAX: usize = 32;
+
+    /// Packs `quads` (at most [`Self::MAX`]), each with the caller's index.
+    ///
+    /// # Panics
+    /// With more than [`Self::MAX`] quads.
     pub fn new(quads: &[(usize, QuadFrame)]) -> Self {
-        let mut packs = vec![QuadPack::default(); quads.len().div_ceil(4)];
-        for (k, (_, q)) in quads.iter().enumerate() {
-            let (p, l) = (&mut packs[k / 4], k % 4);
-            for axis in 0..3 {
-                p.c[axis][l] = q.corner[axis];
-                p.n[axis][l] = q.n[axis];
-                p.w1[axis][l] = q.w1[axis];
-                p.w2[axis][l] = q.w2[axis];
+        assert!(
+            quads.len() <= Self::MAX,
+            "at most {} packed quads",
+            Self::MAX
+        );
+        let len = quads.len().next_multiple_of(Self::LANES);
+        let mut columns: [[Vec<f64>; 3]; 4] = Default::default();
+        for (c, column) in columns.iter_mut().enumerate() {
+            for (axis, values) in column.iter_mut().enumerate() {
+                *values = (0..len)
+                    .map(|k| {
+                        quads
+                            .get(k)
+                            .map_or(0.0, |(_, q)| [q.corner, q.n, q.w1, q.w2][c][axis])
+                    })
+                    .collect();
             }
         }
         QuadPacks {
-            packs,
+            columns,
             index: quads.iter().map(|(i, _)| *i).collect(),
         }
     }
 
     /// The nearest hit below `t_max` among the packed quads: `(lane, t)`.
     #[inline]
-    pub fn nearest(&self, ray: &Ray, mut t_max: f64) -> Option<(usize, f64)> {
-        let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
-        let mut best = None;
-        for (k, p) in self.packs.iter().enumerate() {
-            // Each step over the four lanes at once (one AVX2 register of doubles).
-            let (mut num, mut den) = ([0.0f64; 4], [0.0f64; 4]);
-            for axis in 0..3 {
-                for l in 0..4 {
-                    num[l] += (p.c[axis][l] - o[axis]) * p.n[axis][l];
-                    den[l] += d[axis] * p.n[axis][l];
-                }
-            }
-            let mut t = [0.0f64; 4];
-            for l in 0..4 {
-                t[l] = num[l] / den[l];
-            }
-            let (mut u, mut v) = ([0.0f64; 4], [0.0f64; 4]);
-            for axis in 0..3 {
-                for l in 0..4 {
-                    let q = o[axis] + t[l] * d[axis] - p.c[axis][l];
-                    u[l] += q * p.w1[axis][l];
-                    v[l] += q * p.w2[axis][l];
-                }
-            }
-            for l in 0..4 {
-                let inside = u[l] >= 0.0 && u[l] <= 1.0 && v[l] >= 0.0 && v[l] <= 1.0;
-                t[l] = if inside && t[l] > EPSILON {
-                    t[l]
-                } else {
-                    f64::INFINITY
-                };
-            }
-            for (l, &tl) in t.iter().enumerate() {
-                if tl < t_max {
-                    t_max = tl;
-                    best = Some((4 * k + l, tl));
-                }
-            }
-        }
-        best
+    pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<(usize, f64)> {
+        let mut t = [f64::INFINITY; Self::MAX];
+        let len = self.columns[0][0].len();
+        let o = ray.origin.to_array();
+        let lane = nearest_quad(&self.columns, o, ray.dir.to_array(), &mut t[..len]);
+        (t[lane] < t_max).then_some((lane, t[lane]))
     }
 
     /// The caller's index of `lane`.
     pub fn shape(&self, lane: usize) -> usize {
         self.index[lane]
     }
+}
+
+/// The first `len` values of each component array.
+#[inline(always)]
+fn col(v: &[Vec<f64>; 3], len: usize) -> [&[f64]; 3] {
+    [&v[0][..len], &v[1][..len], &v[2][..len]]
+}
+
+/// Fills `t[k]` with the distance along `o + t d` to quad `k` of `columns` where the ray hits
+/// it beyond `EPSILON` (else `∞`), and returns the lane of the smallest.
+///
+/// One branch-free loop over the lanes, with the arg-min as a vector reduction: positive
+/// doubles order like their bit patterns, so `(bits of t) with the lane in the low five bits`
+/// is a `u64` whose minimum names the nearest lane (of two hits within `2^-47` relative of each
+/// other, the lower lane). Compiled for AVX-512 as well and chosen at run time; both versions
+/// give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn nearest_quad(columns: &[[Vec<f64>; 3]; 4], o: [f64; 3], d: [f64; 3], t: &mut [f64]) -> usize {
+    const LANE_BITS: u64 = QuadPacks::MAX.trailing_zeros() as u64;
+    const LANE_MASK: u64 = (1 << LANE_BITS) - 1;
+    let [c, n, w1, w2] = columns;
+    // A multiple of LANES (as it is by construction), so the vector loop has no scalar tail.
+    let len = t.len() / QuadPacks::LANES * QuadPacks::LANES;
+    let (c, n, w1, w2) = (col(c, len), col(n, len), col(w1, len), col(w2, len));
+    let mut best = u64::MAX;
+    for k in 0..len {
+        let (cx, cy, cz) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
+        let num = cx * n[0][k] + cy * n[1][k] + cz * n[2][k];
+        let den = d[0] * n[0][k] + d[1] * n[1][k] + d[2] * n[2][k];
+        let tk = num / den;
+        // The hit point relative to the corner: t·d − (c − o).
+        let (qx, qy, qz) = (tk * d[0] - cx, tk * d[1] - cy, tk * d[2] - cz);
+        let u = qx * w1[0][k] + qy * w1[1][k] + qz * w1[2][k];
+        let v = qx * w2[0][k] + qy * w2[1][k] + qz * w2[2][k];
+        let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (tk > EPSILON);
+        let tk = if inside { tk } else { f64::INFINITY };
+        t[k] = tk;
+        best = best.min(tk.to_bits() & !LANE_MASK | k as u64);
+    }
+    (best & LANE_MASK) as usize
 }
 
 impl Shape {

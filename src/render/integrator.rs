@@ -18,7 +18,7 @@ use super::geometry::{EPSILON, Ray};
 use super::image::Image;
 use super::scene::Scene;
 use crate::estimate::{Heuristic, MeanVar};
-use crate::sampler::hash::{permute, stream_key};
+use crate::sampler::hash::{permute, permute_pow2, stream_key};
 use crate::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
 use crate::warp::{
     Frame, cosine_power_pdf, square_to_cosine_hemisphere, square_to_cosine_power,
@@ -159,6 +159,8 @@ impl PixelSamples {
         for (s, out) in table.chunks_exact_mut(2).enumerate() {
             let i = if k == 0 {
                 s
+            } else if spp.is_power_of_two() {
+                permute_pow2(s as u32, spp as u64, key as u32) as usize
             } else {
                 permute(s as u32, spp as u64, key as u32) as usize
             };
@@ -217,12 +219,13 @@ pub fn render(
             let mut samples = PixelSamples::new(pairs, spp);
             let mut values = [vec![0.0; spp], vec![0.0; spp], vec![0.0; spp]];
             let mut terms = vec![DVec3::ZERO; terms_n];
+            let mut pixel_terms = vec![DVec3::ZERO; terms_n];
             let (mut means, mut errors, mut row_terms) = (Vec::new(), Vec::new(), Vec::new());
             let mut rays = 0u64;
             for x in 0..opts.width {
                 let pixel = u64::from(y) * u64::from(opts.width) + u64::from(x);
                 samples.reset(pixel);
-                let mut pixel_terms = vec![DVec3::ZERO; terms_n];
+                pixel_terms.fill(DVec3::ZERO);
                 for s in 0..spp {
                     terms.fill(DVec3::ZERO);
                     let film = samples.get(opts, 0, s);

@@ -4,7 +4,7 @@
 //! point can be computed on any thread in any order. The functions here are the building blocks.
 
 /// The SplitMix64 increment `γ = ⌊2^64/φ⌋` (odd), as in Steele, Lea and Flood (2014).
-const GOLDEN_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
+pub(crate) const GOLDEN_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// SplitMix64 at counter value `counter` of the stream keyed by `key`: `mix64(key + counter·γ)`.
 ///
@@ -12,7 +12,14 @@ const GOLDEN_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 /// counters have no dependency chain, so loops over them vectorize (AVX2 lanes of 64 bits).
 #[inline(always)]
 pub(crate) fn splitmix(key: u64, counter: u64) -> u64 {
-    mix64(key.wrapping_add(counter.wrapping_mul(GOLDEN_GAMMA)))
+    mix64(splitmix_state(key, counter))
+}
+
+/// SplitMix64's state at `counter`, `key + counter·γ`: consecutive counters differ by
+/// [`GOLDEN_GAMMA`], so a loop over counters can step the state by one addition.
+#[inline(always)]
+pub(crate) fn splitmix_state(key: u64, counter: u64) -> u64 {
+    key.wrapping_add(counter.wrapping_mul(GOLDEN_GAMMA))
 }
 
 /// The top 52 bits of `bits` as a double in `[0, 1)`: a multiple of 2^-52.

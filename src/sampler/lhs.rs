@@ -1,6 +1,8 @@
 //! Latin hypercube sampling.
 
-use super::hash::{permute, permute_pow2, splitmix, stream_key, unit_f64};
+use super::hash::{
+    GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, stream_key, unit_f64,
+};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
 
 /// `n` points such that in every dimension each interval `[k/n, (k+1)/n)` holds exactly one.
@@ -60,6 +62,39 @@ impl LatinHypercube {
     }
 }
 
+/// [`Sampler::fill`] for power-of-two designs: one hash round per stratum, no data-dependent
+/// exit. Rows go in blocks of [`BLOCK`]; each column of a block is computed into a contiguous
+/// buffer by one vector loop (the jitter's SplitMix64 state stepping by `d·γ` from row to row),
+/// then stored into its strided place. Compiled for AVX-512 as well and chosen at run time;
+/// both versions give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn fill_pow2(lhs: &LatinHypercube, start: u64, out: &mut [f64]) {
+    let d = lhs.dim;
+    // 1/n is exact for n = 2^k: the same values as dividing, without the division.
+    let inv_n = 1.0 / lhs.n_f64;
+    let step = (d as u64).wrapping_mul(GOLDEN_GAMMA);
+    let mut column = [0.0f64; BLOCK];
+    for (b, block) in out.chunks_mut(BLOCK * d).enumerate() {
+        let first = start + (b * BLOCK) as u64;
+        let rows = block.len() / d;
+        for (j, &key) in lhs.keys.iter().enumerate() {
+            let mut z = splitmix_state(lhs.jitter_key, first * d as u64 + j as u64);
+            for (k, x) in column[..rows].iter_mut().enumerate() {
+                let stratum = permute_pow2((first + k as u64) as u32, lhs.n, key);
+                let u = unit_f64(mix64(z));
+                z = z.wrapping_add(step);
+                *x = ((f64::from(stratum) + u) * inv_n).min(ONE_MINUS_EPSILON);
+            }
+            for (row, &x) in block.chunks_exact_mut(d).zip(&column[..rows]) {
+                row[j] = x;
+            }
+        }
+    }
+}
+
+/// Rows per block of [`fill_pow2`].
+const BLOCK: usize = 64;
+
 impl Sampler for LatinHypercube {
     fn dim(&self) -> usize {
         self.dim
@@ -77,19 +112,7 @@ impl Sampler for LatinHypercube {
             }
             return;
         }
-        // Power-of-two designs: one hash round per stratum, column by column, so the loop
-        // over points has no data-dependent exit and vectorizes.
-        let rows = out.len() / d;
-        // 1/n is exact for n = 2^k: the same values as dividing, without the division.
-        let inv_n = 1.0 / self.n_f64;
-        for (j, &key) in self.keys.iter().enumerate() {
-            for k in 0..rows {
-                let index = start + k as u64;
-                let stratum = permute_pow2(index as u32, self.n, key);
-                let u = unit_f64(splitmix(self.jitter_key, index * d as u64 + j as u64));
-                out[k * d + j] = ((f64::from(stratum) + u) * inv_n).min(ONE_MINUS_EPSILON);
-            }
-        }
+        fill_pow2(self, start, out);
     }
 
     fn point(&self, index: u64, out: &mut [f64]) {

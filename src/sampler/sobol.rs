@@ -47,8 +47,8 @@ pub struct Sobol {
     n: u64,
     /// Bit-reversed direction numbers, `[bit · dim + j]`, 32 bits.
     directions: Arc<[u32]>,
-    /// Per-dimension scramble keys, `None` when unscrambled.
-    keys: Option<Vec<u32>>,
+    /// The scramble key, `None` when unscrambled; dimension `j` uses [`dim_key`]`(key, j)`.
+    key: Option<u64>,
 }
 
 impl Sobol {
@@ -65,26 +65,28 @@ impl Sobol {
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
         check_common(SamplerKind::Sobol, dim, n, Self::MAX_SAMPLES)?;
-        let key = stream_key(seed, 4);
         Ok(Sobol {
             dim,
             n,
             directions: directions(dim),
-            keys: scramble.then(|| {
-                (0..dim + PAD)
-                    .map(|j| splitmix(key, j as u64) as u32)
-                    .collect()
-            }),
+            key: scramble.then(|| stream_key(seed, 4)),
         })
     }
 
     #[inline(always)]
     fn finish(&self, j: usize, reversed: u32) -> f64 {
-        to_unit(match &self.keys {
-            Some(keys) => owen_scramble_reversed(reversed, keys[j]),
+        to_unit(match self.key {
+            Some(key) => owen_scramble_reversed(reversed, dim_key(key, j)),
             None => reversed,
         })
     }
+}
+
+/// The Owen-scramble key of dimension `j`: derived on use, so that building a sampler allocates
+/// nothing and costs the same in any dimension.
+#[inline(always)]
+fn dim_key(key: u64, j: usize) -> u32 {
+    splitmix(key, j as u64) as u32
 }
 
 /// Bit-reversed direction numbers for the first `dim` dimensions, `[bit · dim + j]`.
@@ -156,19 +158,25 @@ impl Sampler for Sobol {
 
     fn fill(&self, start: u64, out: &mut [f64]) {
         debug_assert!(out.len() % self.dim == 0);
-        // Columns go in groups of at most PAD dimensions, each group through fixed-width lanes
-        // (the smallest width that holds it), so that its XOR, scramble and conversion are
-        // straight-line vector code; lanes past the group's end compute on padding and are not
-        // stored.
-        for j0 in (0..self.dim).step_by(PAD) {
-            match self.dim - j0 {
-                1..=2 => self.fill_group::<2>(start, out, j0),
-                3..=4 => self.fill_group::<4>(start, out, j0),
-                5..=8 => self.fill_group::<8>(start, out, j0),
-                9..=16 => self.fill_group::<16>(start, out, j0),
-                17..=32 => self.fill_group::<32>(start, out, j0),
-                _ => self.fill_group::<PAD>(start, out, j0),
-            }
+        fill_groups(self, start, out);
+    }
+}
+
+/// [`Sampler::fill`] for `sobol`. Columns go in groups of at most PAD dimensions, each group
+/// through fixed-width lanes (the smallest width that holds it), so that its XOR, scramble and
+/// conversion are straight-line vector code; lanes past the group's end compute on padding and
+/// are not stored. Compiled for AVX-512 as well (sixteen 32-bit lanes per register) and chosen
+/// at run time; both versions give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn fill_groups(sobol: &Sobol, start: u64, out: &mut [f64]) {
+    for j0 in (0..sobol.dim).step_by(PAD) {
+        match sobol.dim - j0 {
+            1..=2 => sobol.fill_group::<2>(start, out, j0),
+            3..=4 => sobol.fill_group::<4>(start, out, j0),
+            5..=8 => sobol.fill_group::<8>(start, out, j0),
+            9..=16 => sobol.fill_group::<16>(start, out, j0),
+            17..=32 => sobol.fill_group::<32>(start, out, j0),
+            _ => sobol.fill_group::<PAD>(start, out, j0),
         }
     }
 }
@@ -193,10 +201,9 @@ impl Sobol {
             state.iter_mut().zip(v).for_each(|(s, v)| *s ^= v);
             g &= g - 1;
         }
-        let keys: Option<&[u32; W]> = self
-            .keys
-            .as_ref()
-            .map(|k| k[j0..j0 + W].try_into().expect("padded keys"));
+        let keys: Option<[u32; W]> = self
+            .key
+            .map(|key| std::array::from_fn(|l| dim_key(key, j0 + l)));
         for (k, row) in out.chunks_exact_mut(d).enumerate() {
             if k > 0 {
                 let v = lanes((start + k as u64).trailing_zeros() as usize * d + j0);
@@ -207,13 +214,18 @@ impl Sobol {
                 Some(keys) => x
                     .iter_mut()
                     .zip(&state)
-                    .zip(keys)
+                    .zip(&keys)
                     .for_each(|((x, &s), &key)| {
                         *x = to_unit(owen_scramble_reversed(s, key));
                     }),
                 None => x.iter_mut().zip(&state).for_each(|(x, &s)| *x = to_unit(s)),
             }
-            row[j0..j0 + w].copy_from_slice(&x[..w]);
+            if w == W {
+                // A fixed-size copy, inlined (a variable one is a call to memcpy).
+                row[j0..j0 + W].copy_from_slice(&x);
+            } else {
+                row[j0..j0 + w].copy_from_slice(&x[..w]);
+            }
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Independent uniform points.
 
-use super::hash::{splitmix, stream_key, unit_f64};
+use super::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, stream_key, unit_f64};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
 
 /// `n` independent, uniformly distributed points in `[0, 1)^d`.
@@ -75,9 +75,20 @@ impl Sampler for Uniform {
 
     fn fill(&self, start: u64, out: &mut [f64]) {
         // The coordinates of consecutive points are consecutive counters.
-        let base = start.wrapping_mul(self.dim as u64);
-        for (k, x) in out.iter_mut().enumerate() {
-            *x = unit_f64(splitmix(self.key, base.wrapping_add(k as u64)));
-        }
+        fill_counters(self.key, start.wrapping_mul(self.dim as u64), out);
+    }
+}
+
+/// `out[k]` = the uniform double of counter `base + k`: independent lanes, one vector loop. The
+/// 64-bit multiplies of SplitMix64 are single instructions only with AVX-512 (`vpmullq`), so
+/// that version is compiled as well and chosen at run time; both give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn fill_counters(key: u64, base: u64, out: &mut [f64]) {
+    // SplitMix64's state `key + counter·γ`, stepped by γ: an induction variable (a vector add),
+    // not a multiply per lane.
+    let mut z = splitmix_state(key, base);
+    for x in out {
+        *x = unit_f64(mix64(z));
+        z = z.wrapping_add(GOLDEN_GAMMA);
     }
 }

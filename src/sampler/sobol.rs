@@ -158,7 +158,11 @@ impl Sampler for Sobol {
 
     fn fill(&self, start: u64, out: &mut [f64]) {
         debug_assert!(out.len() % self.dim == 0);
-        fill_groups(self, start, out);
+        match self.dim {
+            1 => fill_narrow::<1>(self, start, out),
+            2 => fill_narrow::<2>(self, start, out),
+            _ => fill_groups(self, start, out),
+        }
     }
 }
 
@@ -181,7 +185,66 @@ fn fill_groups(sobol: &Sobol, start: u64, out: &mut [f64]) {
     }
 }
 
+/// [`Sampler::fill`] for one or two dimensions: [`Sobol::fill_narrow`], compiled for AVX-512
+/// as well and chosen at run time.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn fill_narrow<const D: usize>(sobol: &Sobol, start: u64, out: &mut [f64]) {
+    sobol.fill_narrow::<D>(start, out);
+}
+
+/// Points per block of [`Sobol::fill_narrow`]: 16 lanes of 32 bits, one AVX-512 register.
+const NARROW: usize = 16;
+
 impl Sobol {
+    /// [`Sampler::fill`] for one or two dimensions, where lanes over dimensions would be too
+    /// few: blocks of [`NARROW`] consecutive points whose first index is a multiple of
+    /// [`NARROW`], with the points as lanes. In such a block the Gray codes `g` share their bits
+    /// from 4 up, so coordinate `j` is `X ⊕ ⊕_{b<4} g_b v_{j,b}` with `X` the XOR of the
+    /// directions of the shared bits: four masked XORs per lane. Points before the first such
+    /// block and after the last go through the Gray-code stepping of [`Self::fill_group`].
+    #[inline(always)]
+    fn fill_narrow<const D: usize>(&self, start: u64, out: &mut [f64]) {
+        let d = D;
+        let points = out.len() / d;
+        let head = (start.next_multiple_of(NARROW as u64) - start).min(points as u64) as usize;
+        let body = (points - head) / NARROW * NARROW;
+        let (head_out, rest) = out.split_at_mut(head * d);
+        let (body_out, tail_out) = rest.split_at_mut(body * d);
+        self.fill_group::<2>(start, head_out, 0);
+        let keys: Option<[u32; 2]> = self.key.map(|key| [dim_key(key, 0), dim_key(key, 1)]);
+        for (b, block) in body_out.chunks_exact_mut(NARROW * d).enumerate() {
+            let first = start + (head + b * NARROW) as u64;
+            let gray = first ^ (first >> 1);
+            for j in 0..d {
+                let mut shared = 0u32;
+                let mut high = gray >> 4;
+                while high != 0 {
+                    shared ^= self.directions[(4 + high.trailing_zeros() as usize) * d + j];
+                    high &= high - 1;
+                }
+                let v: [u32; 4] = std::array::from_fn(|bit| self.directions[bit * d + j]);
+                let mut r = [shared; NARROW];
+                for (k, r) in r.iter_mut().enumerate() {
+                    let i = first + k as u64;
+                    let g = (i ^ (i >> 1)) as u32;
+                    for (bit, &v) in v.iter().enumerate() {
+                        *r ^= v & 0u32.wrapping_sub((g >> bit) & 1);
+                    }
+                }
+                if let Some(keys) = keys {
+                    r.iter_mut()
+                        .for_each(|r| *r = owen_scramble_reversed(*r, keys[j]));
+                }
+                let mut x = [0.0f64; NARROW];
+                x.iter_mut().zip(&r).for_each(|(x, &r)| *x = to_unit(r));
+                for (row, &x) in block.chunks_exact_mut(d).zip(&x) {
+                    row[j] = x;
+                }
+            }
+        }
+        self.fill_group::<2>(start + (head + body) as u64, tail_out, 0);
+    }
+
     /// Dimensions `j0 .. j0 + min(W, d − j0)` of points `start, start + 1, …`. The state is the
     /// bit-reversed, unscrambled coordinates; consecutive Gray codes differ in the bit at the
     /// trailing zeros of the index: one XOR per coordinate.

@@ -672,8 +672,12 @@ fn run_chunk(
         for u in pts.chunks_exact(dim) {
             match est.eval(u, &mut scratch, &mut out) {
                 Ok(()) => {
-                    for (j, &v) in out.iter().enumerate() {
-                        values[j * BLOCK + kept] = v;
+                    if let [v] = out[..] {
+                        values[kept] = v;
+                    } else {
+                        for (j, &v) in out.iter().enumerate() {
+                            values[j * BLOCK + kept] = v;
+                        }
                     }
                     kept += 1;
                 }
@@ -717,6 +721,14 @@ impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for 
 
     #[inline]
     fn eval(&self, u: &[f64], x: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        if self.proposal.is_unit_cube() {
+            // g = f on the unit cube itself.
+            (self.f)(u, out);
+            return match out.iter().find(|v| !v.is_finite()) {
+                Some(&v) => Err(BadSample::NonFinite(v)),
+                None => Ok(()),
+            };
+        }
         let pdf = self.proposal.sample(u, x);
         (self.f)(x, out);
         for v in out.iter_mut() {

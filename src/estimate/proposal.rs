@@ -29,6 +29,12 @@ pub trait Proposal: Send + Sync + fmt::Debug {
     /// Writes `x = T(u)` into `x` and returns its density `p(x)`.
     fn sample(&self, u: &[f64], x: &mut [f64]) -> f64;
 
+    /// Whether `T` is the identity of the unit cube with density 1, so that integrators may
+    /// evaluate `f(u)` directly (no copy, no division). `false` unless a proposal says so.
+    fn is_unit_cube(&self) -> bool {
+        false
+    }
+
     /// The density `p(x)` at any point (0 outside the support).
     fn pdf(&self, x: &[f64]) -> f64;
 }
@@ -164,6 +170,10 @@ impl BoxDomain {
 impl Proposal for BoxDomain {
     fn dim(&self) -> usize {
         self.lo.len()
+    }
+
+    fn is_unit_cube(&self) -> bool {
+        self.unit
     }
 
     #[inline]

@@ -18,7 +18,7 @@ use super::geometry::{EPSILON, Ray};
 use super::image::Image;
 use super::scene::Scene;
 use crate::estimate::{Heuristic, MeanVar};
-use crate::sampler::hash::{permute, permute_pow2, stream_key};
+use crate::sampler::hash::{permutation, stream_key};
 use crate::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
 use crate::warp::{
     Frame, cosine_power_pdf, square_to_cosine_hemisphere, square_to_cosine_power,
@@ -122,6 +122,8 @@ struct PixelSamples {
     table: Vec<f64>,
     /// One design's points in their own order.
     scratch: Vec<f64>,
+    /// The sample order of a shuffled design.
+    order: Vec<u32>,
     filled: Vec<bool>,
     pixel: u64,
 }
@@ -132,6 +134,7 @@ impl PixelSamples {
             spp,
             table: vec![0.0; pairs * spp * 2],
             scratch: vec![0.0; spp * 2],
+            order: vec![0; spp],
             filled: vec![false; pairs],
             pixel: 0,
         }
@@ -156,15 +159,14 @@ impl PixelSamples {
         // its order, the others are permuted against it.
         design.fill(0, &mut self.scratch);
         let table = &mut self.table[k * spp * 2..(k + 1) * spp * 2];
-        for (s, out) in table.chunks_exact_mut(2).enumerate() {
-            let i = if k == 0 {
-                s
-            } else if spp.is_power_of_two() {
-                permute_pow2(s as u32, spp as u64, key as u32) as usize
-            } else {
-                permute(s as u32, spp as u64, key as u32) as usize
-            };
-            out.copy_from_slice(&self.scratch[2 * i..2 * i + 2]);
+        if k == 0 {
+            table.copy_from_slice(&self.scratch);
+        } else {
+            permutation(&mut self.order, key as u32);
+            for (out, &i) in table.chunks_exact_mut(2).zip(&self.order) {
+                let i = i as usize;
+                out.copy_from_slice(&self.scratch[2 * i..2 * i + 2]);
+            }
         }
         self.filled[k] = true;
     }

@@ -72,6 +72,23 @@ pub(crate) fn permute(mut i: u32, len: u64, key: u32) -> u32 {
     }
 }
 
+/// The whole permutation of [`permute`] on `0..order.len()`: `order[i] = permute(i, len, key)`.
+/// For power-of-two lengths one vector loop (compiled for AVX-512 as well and chosen at run
+/// time); otherwise element by element.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+pub(crate) fn permutation(order: &mut [u32], key: u32) {
+    let len = order.len() as u64;
+    if len.is_power_of_two() {
+        for (i, o) in order.iter_mut().enumerate() {
+            *o = permute_pow2(i as u32, len, key);
+        }
+    } else {
+        for (i, o) in order.iter_mut().enumerate() {
+            *o = permute(i as u32, len, key);
+        }
+    }
+}
+
 /// Element `i` of the permutation of [`permute`] when `len` is a power of two: one round, no
 /// cycle walking and no division, so loops over `i` vectorize. `len = 2^k ≤ 2^32`.
 #[inline(always)]

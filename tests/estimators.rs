@@ -309,11 +309,17 @@ fn results_do_not_depend_on_the_thread_count() {
 fn bad_input_is_an_error() {
     let cube = BoxDomain::unit(2).unwrap();
     let iid = Integrator::new(SamplerKind::Uniform, 1000);
-    // NaN names the point; opting in counts it instead.
-    let nan_left = |x: &[f64]| if x[0] < 0.1 { f64::NAN } else { 1.0 };
+    // NaN names the point (one inside the NaN band, not a zeroed buffer); opting in counts it.
+    let nan_left = |x: &[f64]| {
+        if (0.02..0.12).contains(&x[0]) {
+            f64::NAN
+        } else {
+            1.0
+        }
+    };
     match iid.integrate(nan_left, &cube) {
         Err(IntegrateError::NonFinite { point, value }) => {
-            assert!(value.is_nan() && point.len() == 2 && point[0] < 0.1)
+            assert!(value.is_nan() && point.len() == 2 && (0.02..0.12).contains(&point[0]))
         }
         other => panic!("{other:?}"),
     }

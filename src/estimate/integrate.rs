@@ -722,10 +722,13 @@ impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for 
     #[inline]
     fn eval(&self, u: &[f64], x: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
         if self.proposal.is_unit_cube() {
-            // g = f on the unit cube itself.
+            // g = f on the unit cube itself; x is written only for the error to name the point.
             (self.f)(u, out);
             return match out.iter().find(|v| !v.is_finite()) {
-                Some(&v) => Err(BadSample::NonFinite(v)),
+                Some(&v) => {
+                    x.copy_from_slice(u);
+                    Err(BadSample::NonFinite(v))
+                }
                 None => Ok(()),
             };
         }

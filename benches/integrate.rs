@@ -8,6 +8,8 @@ use mcint::experiment::functions::{Family, TestFunction};
 use mcint::sampler::{Sampler, SamplerKind};
 use std::hint::black_box;
 
+mod common;
+
 const N: u64 = 1 << 16;
 
 fn genz(c: &mut Criterion) {
@@ -16,12 +18,7 @@ fn genz(c: &mut Criterion) {
     let sobol = Integrator::new(SamplerKind::Sobol, N).replicates(2);
     let mut group = c.benchmark_group("integrate_genz_gaussian_d8");
     group.throughput(Throughput::Elements(2 * N));
-    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+    for (threads, pool) in common::one_and_all_threads() {
         group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
             b.iter(|| pool.install(|| black_box(sobol.integrate(|x| f.eval(x), &cube).unwrap())))
         });

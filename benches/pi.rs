@@ -5,16 +5,13 @@ use mcint::experiment::pi::count_inside;
 use mcint::sampler::SamplerKind;
 use std::hint::black_box;
 
+mod common;
+
 fn pi(c: &mut Criterion) {
     let n = 1u64 << 20;
     let mut group = c.benchmark_group("pi");
     group.throughput(Throughput::Elements(n));
-    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+    for (threads, pool) in common::one_and_all_threads() {
         for kind in SamplerKind::ALL {
             let sampler = kind.build(2, n, 1).unwrap();
             group.bench_function(BenchmarkId::new(kind.name(), format!("{threads}t")), |b| {

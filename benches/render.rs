@@ -6,6 +6,8 @@ use mcint::render::{LightStrategy, RenderOptions, Scene, render};
 use mcint::sampler::SamplerKind;
 use std::hint::black_box;
 
+mod common;
+
 fn cornell(c: &mut Criterion) {
     let scene = Scene::builtin("cornell").unwrap();
     let opts = RenderOptions {
@@ -22,12 +24,7 @@ fn cornell(c: &mut Criterion) {
     let mut group = c.benchmark_group("render_cornell");
     group.sample_size(10);
     group.throughput(Throughput::Elements(64 * 64));
-    let all = std::thread::available_parallelism().map_or(1, |p| p.get());
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+    for (threads, pool) in common::one_and_all_threads() {
         group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
             b.iter(|| pool.install(|| black_box(render(&scene, &opts, || {}).unwrap())))
         });

@@ -10,6 +10,7 @@ use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
 use mcint::render::{LightStrategy, RenderOptions, Scene, render};
 use mcint::sampler::{Sampler, SamplerKind, Stratified};
+use rayon::ThreadPool;
 use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
@@ -65,16 +66,13 @@ fn design_size(kind: SamplerKind, dim: usize) -> u64 {
 /// `integrate` on the 8-D Genz Gaussian (1 and all threads), and its per-sample overhead: a
 /// trivial integrand through `integrate` against a hand-written fill-and-sum loop over the same
 /// Sobol points.
-fn integrate_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
+fn integrate_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
     let n = 1u64 << 16;
     let genz = TestFunction::new(Family::Gaussian, 8, &[3.0], &[0.5])?;
     let cube = BoxDomain::unit(8)?;
     let sobol = Integrator::new(SamplerKind::Sobol, n).replicates(16);
     let evals = (n * 16) as f64;
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
+    for &(threads, ref pool) in pools {
         let secs = pool.install(|| {
             best_of(|| {
                 black_box(
@@ -92,9 +90,6 @@ fn integrate_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
             threads,
             secs * 1e9 / evals,
         ));
-        if all == 1 {
-            break;
-        }
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let one = Integrator::new(SamplerKind::Sobol, 1 << 20).replicates(2);
@@ -155,7 +150,7 @@ fn discrepancy_row(rows: &mut Vec<Row>) -> CliResult {
 
 /// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
 /// second is 1e9 / ns_per_unit).
-fn render_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
+fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
     let scene = Scene::builtin("cornell")?;
     let opts = RenderOptions {
         width: 64,
@@ -168,19 +163,32 @@ fn render_rows(rows: &mut Vec<Row>, all: usize) -> CliResult {
         strategy: LightStrategy::Mis,
         russian_roulette: false,
     };
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
+    for &(threads, ref pool) in pools {
         let start = Instant::now();
         let r = pool.install(|| render(&scene, &opts, || {}))?;
         let ns = start.elapsed().as_secs_f64() * 1e9 / r.rays as f64;
         rows.push(row("render-cornell-ray", "sobol", 0, threads, ns));
-        if all == 1 {
-            break;
-        }
     }
     Ok(())
+}
+
+/// Pools of one thread and of all threads (the current pool's count; just one pool when that
+/// is 1), each with its thread count.
+fn one_and_all_threads() -> Result<Vec<(usize, ThreadPool)>, rayon::ThreadPoolBuildError> {
+    let all = rayon::current_num_threads();
+    let mut counts = vec![1];
+    if all > 1 {
+        counts.push(all);
+    }
+    counts
+        .into_iter()
+        .map(|threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()?;
+            Ok((threads, pool))
+        })
+        .collect()
 }
 
 fn row(workload: &str, sampler: &str, dim: usize, threads: usize, ns_per_unit: f64) -> Row {
@@ -221,11 +229,8 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             }
         }
     }
-    let all = rayon::current_num_threads();
-    for threads in [1, all] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
+    let pools = one_and_all_threads()?;
+    for &(threads, ref pool) in &pools {
         let n = 1u64 << 24;
         let sampler = SamplerKind::Uniform.build(2, n, 1)?;
         let secs = pool.install(|| {
@@ -240,13 +245,10 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             threads,
             ns_per_unit: secs * 1e9 / n as f64,
         });
-        if threads == all && all == 1 {
-            break;
-        }
     }
     discrepancy_row(&mut rows)?;
-    integrate_rows(&mut rows, all)?;
-    render_rows(&mut rows, all)?;
+    integrate_rows(&mut rows, &pools)?;
+    render_rows(&mut rows, &pools)?;
     if !quiet && !args.json {
         eprintln!();
     }

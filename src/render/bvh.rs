@@ -25,7 +25,7 @@ pub struct Bvh {
     order: Vec<usize>,
     /// Quads prepared for intersection (`None` for other shapes).
     quads: Vec<Option<QuadFrame>>,
-    /// For small scenes: every quad, packed four at a time, and the other shapes.
+    /// For small scenes: every quad in packets of eight, and the other shapes.
     packed: QuadPacks,
     rest: Vec<usize>,
 }
@@ -56,17 +56,18 @@ impl Bvh {
             packed: QuadPacks::default(),
             rest: Vec::new(),
         };
-        let quads: Vec<(usize, QuadFrame)> = bvh
-            .quads
-            .iter()
-            .enumerate()
-            .filter_map(|(i, q)| q.map(|q| (i, q)))
-            .collect();
-        bvh.packed = QuadPacks::new(&quads);
-        bvh.rest = (0..shapes.len())
-            .filter(|&i| bvh.quads[i].is_none())
-            .collect();
-        if !shapes.is_empty() {
+        if shapes.len() <= LINEAR {
+            let quads: Vec<(usize, QuadFrame)> = bvh
+                .quads
+                .iter()
+                .enumerate()
+                .filter_map(|(i, q)| q.map(|q| (i, q)))
+                .collect();
+            bvh.packed = QuadPacks::new(&quads);
+            bvh.rest = (0..shapes.len())
+                .filter(|&i| bvh.quads[i].is_none())
+                .collect();
+        } else {
             let bounds: Vec<Bounds> = shapes.iter().map(Shape::bounds).collect();
             bvh.build(&bounds, 0, shapes.len());
         }
@@ -129,12 +130,9 @@ impl Bvh {
     /// The nearest hit below `t_max`: `(shape index, hit)`.
     pub fn intersect(&self, shapes: &[Shape], ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
         if shapes.len() <= LINEAR {
-            let mut best = None;
-            if let Some((lane, t)) = self.packed.nearest(ray, t_max) {
-                let i = self.packed.shape(lane);
-                let normal = self.quads[i].expect("packed lanes are quads").normal();
-                t_max = t;
-                best = Some((i, Hit { t, normal }));
+            let mut best = self.packed.nearest(ray, t_max);
+            if let Some((_, h)) = best {
+                t_max = h.t;
             }
             for &i in &self.rest {
                 if let Some(h) = shapes[i].intersect(ray, t_max) {
@@ -176,5 +174,96 @@ impl Bvh {
             }
         }
         best
+    }
+
+    /// Whether anything is hit below `t_max` (a shadow ray's question: no nearest hit needed).
+    pub fn occluded(&self, shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
+        if shapes.len() <= LINEAR {
+            self.packed.any_hit(ray, t_max)
+                || self
+                    .rest
+                    .iter()
+                    .any(|&i| shapes[i].intersect(ray, t_max).is_some())
+        } else {
+            self.intersect(shapes, ray, t_max).is_some()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::Scene;
+    use glam::DVec3;
+    use rand::{RngExt, SeedableRng, rngs::SmallRng};
+
+    /// The nearest hit by testing every shape on its own.
+    fn brute_force(shapes: &[Shape], ray: &Ray, t_max: f64) -> Option<(usize, Hit)> {
+        let mut best: Option<(usize, Hit)> = None;
+        for (i, s) in shapes.iter().enumerate() {
+            if let Some(h) = s.intersect(ray, best.map_or(t_max, |(_, b)| b.t)) {
+                best = Some((i, h));
+            }
+        }
+        best
+    }
+
+    /// Rays from points in `[-1, 1]³` in uniformly random directions.
+    fn rays(n: usize) -> Vec<Ray> {
+        let mut rng = SmallRng::seed_from_u64(7);
+        (0..n)
+            .map(|_| {
+                let mut p = || DVec3::from_array([(); 3].map(|_| rng.random_range(-0.99..0.99)));
+                let origin = p();
+                Ray {
+                    origin,
+                    dir: p().normalize(),
+                }
+            })
+            .collect()
+    }
+
+    /// Both paths of `Bvh::intersect` (quad packets for small scenes, the hierarchy for large
+    /// ones) find the shape that testing each shape alone finds, at the same distance within
+    /// the `2^-46` rounding of the packets' search key, and `occluded` agrees with them. Where
+    /// two shapes coincide (a box standing on the floor, seen from inside the box) either is
+    /// right: those ties are allowed, at equal distance, and must stay rare.
+    #[test]
+    fn agrees_with_testing_every_shape() {
+        let cornell = Scene::builtin("cornell").unwrap().shapes;
+        // Forty small quads: past the linear limit, so through the hierarchy.
+        let mut rng = SmallRng::seed_from_u64(3);
+        let many: Vec<Shape> = (0..40)
+            .map(|_| Shape::Quad {
+                corner: DVec3::from_array([(); 3].map(|_| rng.random_range(-1.0..0.8))),
+                edge1: DVec3::from_array([(); 3].map(|_| rng.random_range(-0.3..0.3))),
+                edge2: DVec3::from_array([(); 3].map(|_| rng.random_range(-0.3..0.3))),
+            })
+            .collect();
+        for shapes in [cornell, many] {
+            let bvh = Bvh::new(&shapes);
+            let (mut hits, mut ties) = (0, 0);
+            for ray in rays(20_000) {
+                for t_max in [f64::INFINITY, 0.5] {
+                    let fast = bvh.intersect(&shapes, &ray, t_max);
+                    let slow = brute_force(&shapes, &ray, t_max);
+                    assert_eq!(fast.is_some(), slow.is_some(), "{ray:?}");
+                    if let (Some((i, a)), Some((j, b))) = (fast, slow) {
+                        assert!((a.t - b.t).abs() <= b.t * 2f64.powi(-45), "{a:?} {b:?}");
+                        if i == j {
+                            assert_eq!(a.normal, b.normal);
+                        } else {
+                            ties += 1;
+                        }
+                        hits += 1;
+                    }
+                    assert_eq!(bvh.occluded(&shapes, &ray, t_max), slow.is_some());
+                }
+            }
+            assert!(
+                hits > 1_000 && ties * 100 < hits,
+                "{hits} hits, {ties} ties"
+            );
+        }
     }
 }

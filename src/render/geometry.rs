@@ -150,23 +150,61 @@ impl QuadFrame {
     }
 }
 
-/// Quads tested together: the [`QuadFrame`] of each, stored component-wise (structure of
-/// arrays, padded to a multiple of [`QuadPacks::LANES`]) so that one ray meets all of them in a
-/// single loop the compiler turns into vector code. Padding lanes have a zero normal (their `t`
-/// is NaN and never hits).
+/// Lanes of a [`QuadPacket`]: one AVX-512 register of doubles, two AVX2 ones.
+const LANES: usize = 8;
+
+/// Up to [`LANES`] quads stored lane-wise (`[corner, n, w1, w2]` × `[x, y, z]` × lane), so that
+/// one ray meets all of them in a loop the compiler turns into vector code. Unused lanes have a
+/// zero normal: their `t` is NaN and never hits.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct QuadPacket([[[f64; LANES]; 3]; 4]);
+
+impl QuadPacket {
+    fn new(quads: &[QuadFrame]) -> Self {
+        let mut lanes = [[[0.0; LANES]; 3]; 4];
+        for (k, q) in quads.iter().enumerate() {
+            for (c, v) in [q.corner, q.n, q.w1, q.w2].into_iter().enumerate() {
+                for axis in 0..3 {
+                    lanes[c][axis][k] = v[axis];
+                }
+            }
+        }
+        QuadPacket(lanes)
+    }
+
+    /// The distance along `o + t d` to the quad in lane `k` where the ray hits it beyond
+    /// `EPSILON`, else `∞`. Branch-free, so that a loop over the lanes vectorizes; evaluated
+    /// alone for one lane it gives the same bits (no fused operations).
+    #[inline(always)]
+    fn distance(&self, k: usize, o: [f64; 3], d: [f64; 3]) -> f64 {
+        let [c, n, w1, w2] = &self.0;
+        let (cx, cy, cz) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
+        let num = cx * n[0][k] + cy * n[1][k] + cz * n[2][k];
+        let den = d[0] * n[0][k] + d[1] * n[1][k] + d[2] * n[2][k];
+        let t = num / den;
+        // The hit point relative to the corner: t·d − (c − o).
+        let (qx, qy, qz) = (t * d[0] - cx, t * d[1] - cy, t * d[2] - cz);
+        let u = qx * w1[0][k] + qy * w1[1][k] + qz * w1[2][k];
+        let v = qx * w2[0][k] + qy * w2[1][k] + qz * w2[2][k];
+        let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (t > EPSILON);
+        if inside { t } else { f64::INFINITY }
+    }
+}
+
+/// Quads tested together: [`QuadPacket`]s of eight tested one after the other, without
+/// branches (bounding boxes in front of the packets were measured slower for the Cornell box:
+/// the box tests mispredict and serialize what the vector units would overlap).
 #[derive(Clone, Debug, Default)]
 pub struct QuadPacks {
-    /// `[corner, n, w1, w2]`, each as `[x, y, z]` component arrays of the padded length.
-    columns: [[Vec<f64>; 3]; 4],
-    /// The caller's index of each quad.
-    index: Vec<usize>,
+    packets: Vec<QuadPacket>,
+    /// The caller's index and the unit normal of each lane (`8 · packet + lane`).
+    lanes: Vec<(usize, DVec3)>,
 }
 
 impl QuadPacks {
-    /// The padding granule: one AVX-512 register of doubles, two AVX2 ones.
-    pub const LANES: usize = 8;
-    /// The most quads one set holds (the ray's `t` values live in a stack array of this size).
-    pub const MAX: usize = 32;
+    /// The most quads one set holds (lanes are numbered in the low bits of a `u64` key).
+    pub const MAX: usize = 64;
 
     /// Packs `quads` (at most [`Self::MAX`]), each with the caller's index.
     ///
@@ -178,79 +216,86 @@ impl QuadPacks {
             "at most {} packed quads",
             Self::MAX
         );
-        let len = quads.len().next_multiple_of(Self::LANES);
-        let mut columns: [[Vec<f64>; 3]; 4] = Default::default();
-        for (c, column) in columns.iter_mut().enumerate() {
-            for (axis, values) in column.iter_mut().enumerate() {
-                *values = (0..len)
-                    .map(|k| {
-                        quads
-                            .get(k)
-                            .map_or(0.0, |(_, q)| [q.corner, q.n, q.w1, q.w2][c][axis])
-                    })
-                    .collect();
-            }
-        }
+        let pad = (usize::MAX, DVec3::ZERO);
         QuadPacks {
-            columns,
-            index: quads.iter().map(|(i, _)| *i).collect(),
+            packets: quads
+                .chunks(LANES)
+                .map(|chunk| QuadPacket::new(&chunk.iter().map(|(_, q)| *q).collect::<Vec<_>>()))
+                .collect(),
+            lanes: quads
+                .chunks(LANES)
+                .flat_map(|chunk| {
+                    chunk
+                        .iter()
+                        .map(|(i, q)| (*i, q.unit_n))
+                        .chain(std::iter::repeat(pad))
+                        .take(LANES)
+                })
+                .collect(),
         }
     }
 
-    /// The nearest hit below `t_max` among the packed quads: `(lane, t)`.
+    /// The nearest hit below `t_max` among the packed quads: `(caller's index, hit)`.
     #[inline]
-    pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<(usize, f64)> {
-        let mut t = [f64::INFINITY; Self::MAX];
-        let len = self.columns[0][0].len();
-        let o = ray.origin.to_array();
-        let lane = nearest_quad(&self.columns, o, ray.dir.to_array(), &mut t[..len]);
-        (t[lane] < t_max).then_some((lane, t[lane]))
+    pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<(usize, Hit)> {
+        let key = nearest_lane(
+            &self.packets,
+            ray.origin.to_array(),
+            ray.dir.to_array(),
+            t_max,
+        );
+        if key == u64::MAX {
+            return None;
+        }
+        let (index, normal) = self.lanes[(key & LANE_MASK) as usize];
+        let t = f64::from_bits(key & !LANE_MASK);
+        Some((index, Hit { t, normal }))
     }
 
-    /// The caller's index of `lane`.
-    pub fn shape(&self, lane: usize) -> usize {
-        self.index[lane]
+    /// Whether any packed quad is hit below `t_max` (a shadow ray's question).
+    #[inline]
+    pub fn any_hit(&self, ray: &Ray, t_max: f64) -> bool {
+        any_lane(
+            &self.packets,
+            ray.origin.to_array(),
+            ray.dir.to_array(),
+            t_max,
+        )
     }
 }
 
-/// The first `len` values of each component array.
-#[inline(always)]
-fn col(v: &[Vec<f64>; 3], len: usize) -> [&[f64]; 3] {
-    [&v[0][..len], &v[1][..len], &v[2][..len]]
-}
+/// Lane numbers live in the low bits of the search key.
+const LANE_MASK: u64 = (QuadPacks::MAX - 1) as u64;
 
-/// Fills `t[k]` with the distance along `o + t d` to quad `k` of `columns` where the ray hits
-/// it beyond `EPSILON` (else `∞`), and returns the lane of the smallest.
+/// The key `(bits of t with the lane in the low six bits)` of the nearest hit below `t_max`;
+/// `u64::MAX` for none.
 ///
-/// One branch-free loop over the lanes, with the arg-min as a vector reduction: positive
-/// doubles order like their bit patterns, so `(bits of t) with the lane in the low five bits`
-/// is a `u64` whose minimum names the nearest lane (of two hits within `2^-47` relative of each
-/// other, the lower lane). Compiled for AVX-512 as well and chosen at run time; both versions
-/// give the same bits.
+/// Positive doubles order like their bit patterns, so the minimum key names the nearest lane
+/// (of two hits within `2^-46` relative of each other, the lower lane), and its high bits are
+/// `t` rounded down by less than `2^-46` relative — far below the offset of secondary rays, and
+/// cheaper than computing the winner's `t` again after the reduction. One branch-free loop per
+/// packet with the arg-min as a vector reduction; compiled for AVX-512 as well and chosen at
+/// run time, both versions giving the same bits.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
-fn nearest_quad(columns: &[[Vec<f64>; 3]; 4], o: [f64; 3], d: [f64; 3], t: &mut [f64]) -> usize {
-    const LANE_BITS: u64 = QuadPacks::MAX.trailing_zeros() as u64;
-    const LANE_MASK: u64 = (1 << LANE_BITS) - 1;
-    let [c, n, w1, w2] = columns;
-    // A multiple of LANES (as it is by construction), so the vector loop has no scalar tail.
-    let len = t.len() / QuadPacks::LANES * QuadPacks::LANES;
-    let (c, n, w1, w2) = (col(c, len), col(n, len), col(w1, len), col(w2, len));
-    let mut best = u64::MAX;
-    for k in 0..len {
-        let (cx, cy, cz) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
-        let num = cx * n[0][k] + cy * n[1][k] + cz * n[2][k];
-        let den = d[0] * n[0][k] + d[1] * n[1][k] + d[2] * n[2][k];
-        let tk = num / den;
-        // The hit point relative to the corner: t·d − (c − o).
-        let (qx, qy, qz) = (tk * d[0] - cx, tk * d[1] - cy, tk * d[2] - cz);
-        let u = qx * w1[0][k] + qy * w1[1][k] + qz * w1[2][k];
-        let v = qx * w2[0][k] + qy * w2[1][k] + qz * w2[2][k];
-        let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (tk > EPSILON);
-        let tk = if inside { tk } else { f64::INFINITY };
-        t[k] = tk;
-        best = best.min(tk.to_bits() & !LANE_MASK | k as u64);
+fn nearest_lane(packets: &[QuadPacket], o: [f64; 3], d: [f64; 3], t_max: f64) -> u64 {
+    let mut best = [u64::MAX; LANES];
+    for (g, packet) in packets.iter().enumerate() {
+        for (k, key) in best.iter_mut().enumerate() {
+            let t = packet.distance(k, o, d);
+            let lane_key = t.to_bits() & !LANE_MASK | (g * LANES + k) as u64;
+            *key = (*key).min(if t < t_max { lane_key } else { u64::MAX });
+        }
     }
-    (best & LANE_MASK) as usize
+    best.into_iter().min().unwrap_or(u64::MAX)
+}
+
+/// Whether the ray hits a packed quad below `t_max` (stopping after the first packet with a
+/// hit).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn any_lane(packets: &[QuadPacket], o: [f64; 3], d: [f64; 3], t_max: f64) -> bool {
+    packets
+        .iter()
+        .any(|packet| (0..LANES).fold(false, |hit, k| hit | (packet.distance(k, o, d) < t_max)))
 }
 
 impl Shape {

@@ -395,9 +395,7 @@ fn trace(
                         origin,
                         dir: ls.dir,
                     };
-                    let visible = scene
-                        .intersect(&shadow, ls.distance * (1.0 - 1e-9))
-                        .is_none();
+                    let visible = !scene.occluded(&shadow, ls.distance * (1.0 - 1e-9));
                     if visible {
                         let w = if opts.strategy == LightStrategy::Mis {
                             balance.weight(0, &[ls.pdf, cos * FRAC_1_PI])
@@ -485,15 +483,11 @@ pub fn irradiance_at(
             if strategy != LightStrategy::Bsdf {
                 if let Some(ls) = sample_light(scene, origin, u[2], [u[0], u[1]]) {
                     let cos = ls.dir.dot(n);
-                    let visible = scene
-                        .intersect(
-                            &Ray {
-                                origin,
-                                dir: ls.dir,
-                            },
-                            ls.distance * (1.0 - 1e-9),
-                        )
-                        .is_none();
+                    let shadow = Ray {
+                        origin,
+                        dir: ls.dir,
+                    };
+                    let visible = !scene.occluded(&shadow, ls.distance * (1.0 - 1e-9));
                     if cos > 0.0 && ls.pdf > 0.0 && visible {
                         let w = if strategy == LightStrategy::Mis {
                             Heuristic::Balance.weight(0, &[ls.pdf, cos / PI])

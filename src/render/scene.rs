@@ -170,6 +170,12 @@ impl Scene {
         self.bvh.intersect(&self.shapes, ray, t_max)
     }
 
+    /// Whether the ray hits anything below `t_max`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        self.bvh.occluded(&self.shapes, ray, t_max)
+    }
+
     /// The radiance emitted by shape `i` toward `w` from a point with geometric normal `n`.
     #[inline]
     pub fn emitted(&self, i: usize, n: DVec3, w: DVec3) -> DVec3 {

@@ -414,21 +414,17 @@ impl Shape {
         }
     }
 
-    /// A uniformly distributed point on the surface and its normal (density `1/area`).
-    pub fn sample_area(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+    /// A uniformly distributed point on the surface (density `1/area`).
+    pub fn sample_point(&self, u: [f64; 2]) -> DVec3 {
         match *self {
             Shape::Sphere { center, radius } => {
-                let w = crate::warp::square_to_uniform_sphere(u);
-                (center + radius * w, w)
+                center + radius * crate::warp::square_to_uniform_sphere(u)
             }
             Shape::Quad {
                 corner,
                 edge1,
                 edge2,
-            } => (
-                corner + u[0] * edge1 + u[1] * edge2,
-                edge1.cross(edge2).normalize(),
-            ),
+            } => corner + u[0] * edge1 + u[1] * edge2,
             Shape::Disk {
                 center,
                 normal,
@@ -436,16 +432,35 @@ impl Shape {
             } => {
                 let d = square_to_uniform_disk(u);
                 let f = Frame::new(normal);
-                (center + radius * (d.x * f.s + d.y * f.t), normal)
+                center + radius * (d.x * f.s + d.y * f.t)
             }
             Shape::Triangle { v } => {
                 let b = square_to_uniform_triangle(u);
-                (
-                    b[0] * v[0] + b[1] * v[1] + (1.0 - b[0] - b[1]) * v[2],
-                    (v[1] - v[0]).cross(v[2] - v[0]).normalize(),
-                )
+                b[0] * v[0] + b[1] * v[1] + (1.0 - b[0] - b[1]) * v[2]
             }
         }
+    }
+
+    /// The unit normal of a flat shape (quad, disk, triangle); `None` for a sphere.
+    pub fn flat_normal(&self) -> Option<DVec3> {
+        match *self {
+            Shape::Sphere { .. } => None,
+            Shape::Quad { edge1, edge2, .. } => Some(edge1.cross(edge2).normalize()),
+            Shape::Disk { normal, .. } => Some(normal),
+            Shape::Triangle { v } => Some((v[1] - v[0]).cross(v[2] - v[0]).normalize()),
+        }
+    }
+
+    /// A uniformly distributed point on the surface and its normal (density `1/area`).
+    pub fn sample_area(&self, u: [f64; 2]) -> (DVec3, DVec3) {
+        let p = self.sample_point(u);
+        let normal = match *self {
+            Shape::Sphere { center, radius } => (p - center) / radius,
+            _ => self
+                .flat_normal()
+                .expect("every shape but the sphere is flat"),
+        };
+        (p, normal)
     }
 
     /// Whether the shape's parameters describe a real surface (positive size, finite values).

@@ -14,7 +14,8 @@
 //! samplers). Everything is a pure function of `(seed, pixel, sample)`, so an image is
 //! bit-identical for any number of threads.
 
-use super::geometry::{EPSILON, Ray};
+use super::camera::CameraRays;
+use super::geometry::{EPSILON, Hit, Ray};
 use super::image::Image;
 use super::scene::Scene;
 use crate::estimate::{Heuristic, MeanVar};
@@ -119,7 +120,8 @@ const DIMS_PER_BOUNCE: usize = 6;
 /// first use (paths that end early never pay for the dimensions of later bounces).
 struct PixelSamples {
     spp: usize,
-    table: Vec<f64>,
+    /// `table[k · spp + s]`: pair `k`'s point for sample `s`.
+    table: Vec<[f64; 2]>,
     /// One design's points in their own order.
     scratch: Vec<f64>,
     /// The sample order of a shuffled design.
@@ -132,7 +134,7 @@ impl PixelSamples {
     fn new(pairs: usize, spp: usize) -> Self {
         PixelSamples {
             spp,
-            table: vec![0.0; pairs * spp * 2],
+            table: vec![[0.0; 2]; pairs * spp],
             scratch: vec![0.0; spp * 2],
             order: vec![0; spp],
             filled: vec![false; pairs],
@@ -158,26 +160,31 @@ impl PixelSamples {
         // The whole design by the fast block path, then shuffled into place: the film pair keeps
         // its order, the others are permuted against it.
         design.fill(0, &mut self.scratch);
-        let table = &mut self.table[k * spp * 2..(k + 1) * spp * 2];
+        let table = &mut self.table[k * spp..(k + 1) * spp];
         if k == 0 {
-            table.copy_from_slice(&self.scratch);
+            for (out, x) in table.iter_mut().zip(self.scratch.chunks_exact(2)) {
+                *out = [x[0], x[1]];
+            }
         } else {
             permutation(&mut self.order, key as u32);
-            for (out, &i) in table.chunks_exact_mut(2).zip(&self.order) {
+            for (out, &i) in table.iter_mut().zip(&self.order) {
                 let i = i as usize;
-                out.copy_from_slice(&self.scratch[2 * i..2 * i + 2]);
+                *out = [self.scratch[2 * i], self.scratch[2 * i + 1]];
             }
         }
         self.filled[k] = true;
     }
 
-    #[inline]
-    fn get(&mut self, opts: &RenderOptions, pair: usize, s: usize) -> [f64; 2] {
-        if !self.filled[pair] {
-            self.fill(opts, pair);
+    /// The designs of pairs `first .. first + N` for the current pixel, one `[f64; 2]` per
+    /// sample each, built on first use.
+    fn pairs<const N: usize>(&mut self, opts: &RenderOptions, first: usize) -> [&[[f64; 2]]; N] {
+        for k in first..first + N {
+            if !self.filled[k] {
+                self.fill(opts, k);
+            }
         }
-        let i = (pair * self.spp + s) * 2;
-        [self.table[i], self.table[i + 1]]
+        let spp = self.spp;
+        std::array::from_fn(|i| &self.table[(first + i) * spp..(first + i + 1) * spp])
     }
 }
 
@@ -219,25 +226,22 @@ pub fn render(
         .into_par_iter()
         .map(|y| {
             let mut samples = PixelSamples::new(pairs, spp);
+            let mut paths = Wavefront::new(spp, terms_n);
             let mut values = [vec![0.0; spp], vec![0.0; spp], vec![0.0; spp]];
-            let mut terms = vec![DVec3::ZERO; terms_n];
             let mut pixel_terms = vec![DVec3::ZERO; terms_n];
             let (mut means, mut errors, mut row_terms) = (Vec::new(), Vec::new(), Vec::new());
             let mut rays = 0u64;
             for x in 0..opts.width {
                 let pixel = u64::from(y) * u64::from(opts.width) + u64::from(x);
                 samples.reset(pixel);
+                rays += paths.trace(scene, opts, &camera, [x, y], &mut samples);
                 pixel_terms.fill(DVec3::ZERO);
-                for s in 0..spp {
-                    terms.fill(DVec3::ZERO);
-                    let film = samples.get(opts, 0, s);
-                    let ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
-                    let (l, r) = trace(scene, opts, ray, |k| samples.get(opts, k, s), &mut terms);
-                    rays += r;
+                for (s, terms) in paths.terms.chunks_exact(terms_n).enumerate() {
+                    let l: DVec3 = terms.iter().sum();
                     for (c, v) in values.iter_mut().enumerate() {
                         v[s] = l[c];
                     }
-                    for (a, t) in pixel_terms.iter_mut().zip(&terms) {
+                    for (a, t) in pixel_terms.iter_mut().zip(terms) {
                         *a += *t;
                     }
                 }
@@ -326,8 +330,7 @@ fn sample_light(scene: &Scene, x: DVec3, choice: f64, u: [f64; 2]) -> Option<Lig
         });
     }
     let i = scene.emitters[k];
-    let shape = &scene.shapes[i];
-    let (p, normal) = shape.sample_area(u);
+    let (p, normal) = scene.sample_area(i, u);
     let to = p - x;
     let distance = to.length();
     let dir = to / distance;
@@ -335,7 +338,7 @@ fn sample_light(scene: &Scene, x: DVec3, choice: f64, u: [f64; 2]) -> Option<Lig
     if cos_light <= 0.0 || distance <= 0.0 {
         return None;
     }
-    let pdf = p_choice * distance * distance / (shape.area() * cos_light);
+    let pdf = p_choice * distance * distance / (scene.area(i) * cos_light);
     Some(LightSample {
         radiance: scene.emitted(i, normal, -dir),
         pdf,
@@ -353,105 +356,228 @@ fn environment_pdf(scene: &Scene, dir: DVec3) -> f64 {
     }
 }
 
-/// One path: its radiance, with the contribution of each bounce count added to `terms`, and
-/// the number of rays it traced. `u(k)` is the sample's value for 2-D pair `k`.
-fn trace(
-    scene: &Scene,
-    opts: &RenderOptions,
-    mut ray: Ray,
-    mut u: impl FnMut(usize) -> [f64; 2],
-    terms: &mut [DVec3],
-) -> (DVec3, u64) {
-    let mut rays = 1u64;
-    let Some((mut shape, mut hit)) = scene.intersect(&ray, f64::INFINITY) else {
-        let env = scene
-            .environment
-            .map_or(DVec3::ZERO, |e| e.radiance(ray.dir));
-        terms[0] += env;
-        return (env, rays);
-    };
-    terms[0] += scene.emitted(shape, hit.normal, -ray.dir);
-    let mut beta = DVec3::ONE;
-    let n_lights = light_count(scene) as f64;
-    let balance = Heuristic::Balance;
-    for (bounce, term) in terms.iter_mut().enumerate().skip(1) {
-        let x = ray.origin + hit.t * ray.dir;
-        let n = if hit.normal.dot(ray.dir) < 0.0 {
-            hit.normal
-        } else {
-            -hit.normal
+/// A path between bounces: the ray that reached its current vertex, the vertex, the path
+/// throughput `β`, and what the next bounce needs from this one.
+#[derive(Clone, Copy, Debug)]
+struct Path {
+    ray: Ray,
+    shape: usize,
+    hit: Hit,
+    beta: DVec3,
+    /// The cosine-sampling density of the ray's direction (for MIS at the hit it finds).
+    p_bsdf: f64,
+    /// The sample's roulette number for this bounce.
+    u_roulette: f64,
+}
+
+/// A shadow ray of sample `sample`, and what it adds to the current term when unblocked.
+#[derive(Clone, Copy, Debug)]
+struct Shadow {
+    sample: usize,
+    ray: Ray,
+    t_max: f64,
+    value: DVec3,
+}
+
+/// The `spp` paths of one pixel, traced together a bounce at a time (a wavefront): each stage
+/// (intersect, shade, test shadow rays, intersect again) loops over independent paths, so the
+/// processor overlaps what a single path would wait for — divisions, square roots, the quad
+/// tests. Every path does the same arithmetic in the same order as if traced alone, so the
+/// image does not depend on this schedule.
+struct Wavefront {
+    paths: Vec<Path>,
+    hits: Vec<Option<(usize, Hit)>>,
+    /// Samples whose path is still going, and those that continue past the current bounce.
+    active: Vec<usize>,
+    next: Vec<usize>,
+    shadows: Vec<Shadow>,
+    /// `terms[s · (max_depth + 1) + k]`: sample `s`'s estimate of `Rᵏ Le`.
+    terms: Vec<DVec3>,
+    terms_n: usize,
+}
+
+impl Wavefront {
+    fn new(spp: usize, terms_n: usize) -> Self {
+        let ray = Ray {
+            origin: DVec3::ZERO,
+            dir: DVec3::Z,
         };
-        let albedo = scene.materials[shape].albedo;
+        let path = Path {
+            ray,
+            shape: 0,
+            hit: Hit {
+                t: 0.0,
+                normal: DVec3::Z,
+            },
+            beta: DVec3::ONE,
+            p_bsdf: 0.0,
+            u_roulette: 0.0,
+        };
+        Wavefront {
+            paths: vec![path; spp],
+            hits: vec![None; spp],
+            active: Vec::with_capacity(spp),
+            next: Vec::with_capacity(spp),
+            shadows: Vec::with_capacity(spp),
+            terms: vec![DVec3::ZERO; spp * terms_n],
+            terms_n,
+        }
+    }
+
+    /// Traces pixel `[x, y]`'s paths, leaving each sample's terms in `self.terms`; returns the
+    /// rays traced.
+    fn trace(
+        &mut self,
+        scene: &Scene,
+        opts: &RenderOptions,
+        camera: &CameraRays,
+        [x, y]: [u32; 2],
+        samples: &mut PixelSamples,
+    ) -> u64 {
+        let terms_n = self.terms_n;
+        let spp = self.paths.len();
+        self.terms.fill(DVec3::ZERO);
+        let [film] = samples.pairs(opts, 0);
+        for (path, film) in self.paths.iter_mut().zip(film) {
+            path.ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
+        }
+        for (hit, path) in self.hits.iter_mut().zip(&self.paths) {
+            *hit = scene.intersect(&path.ray, f64::INFINITY);
+        }
+        let mut rays = spp as u64;
+        self.active.clear();
+        for (s, path) in self.paths.iter_mut().enumerate() {
+            let dir = path.ray.dir;
+            self.terms[s * terms_n] += match self.hits[s] {
+                None => scene.environment.map_or(DVec3::ZERO, |e| e.radiance(dir)),
+                Some((shape, hit)) => {
+                    (path.shape, path.hit, path.beta) = (shape, hit, DVec3::ONE);
+                    self.active.push(s);
+                    scene.emitted(shape, hit.normal, -dir)
+                }
+            };
+        }
+        for bounce in 1..terms_n {
+            if self.active.is_empty() {
+                break;
+            }
+            self.shade(scene, opts, bounce, samples);
+            rays += (self.shadows.len() + self.next.len()) as u64;
+            for sh in &self.shadows {
+                if !scene.occluded(&sh.ray, sh.t_max) {
+                    self.terms[sh.sample * terms_n + bounce] += sh.value;
+                }
+            }
+            for &s in &self.next {
+                self.hits[s] = scene.intersect(&self.paths[s].ray, f64::INFINITY);
+            }
+            self.gather(scene, opts, bounce);
+        }
+        rays
+    }
+
+    /// At the vertices of the active paths: the light sample and its shadow ray (queued in
+    /// `shadows`), and the continuation by cosine sampling (the paths that go on, in `next`).
+    fn shade(
+        &mut self,
+        scene: &Scene,
+        opts: &RenderOptions,
+        bounce: usize,
+        samples: &mut PixelSamples,
+    ) {
+        self.shadows.clear();
+        self.next.clear();
         let base = 1 + (bounce - 1) * 3;
-        let (u_bsdf, u_light, u_misc) = (u(base), u(base + 1), u(base + 2));
-        let origin = x + n * EPSILON * (1.0 + x.abs().max_element());
-        // Next-event estimation.
-        if opts.strategy != LightStrategy::Bsdf {
-            if let Some(ls) = sample_light(scene, origin, u_misc[0], u_light) {
-                let cos = ls.dir.dot(n);
-                if cos > 0.0 && ls.pdf > 0.0 && ls.radiance.max_element() > 0.0 {
-                    rays += 1;
-                    let shadow = Ray {
-                        origin,
-                        dir: ls.dir,
-                    };
-                    let visible = !scene.occluded(&shadow, ls.distance * (1.0 - 1e-9));
-                    if visible {
+        let [bsdf, light, misc] = samples.pairs(opts, base);
+        for &s in &self.active {
+            let path = &mut self.paths[s];
+            let (ray, hit) = (path.ray, path.hit);
+            let x = ray.origin + hit.t * ray.dir;
+            let n = if hit.normal.dot(ray.dir) < 0.0 {
+                hit.normal
+            } else {
+                -hit.normal
+            };
+            let albedo = scene.materials[path.shape].albedo;
+            let (u_bsdf, u_light, u_misc) = (bsdf[s], light[s], misc[s]);
+            let origin = x + n * EPSILON * (1.0 + x.abs().max_element());
+            // Next-event estimation.
+            if opts.strategy != LightStrategy::Bsdf {
+                if let Some(ls) = sample_light(scene, origin, u_misc[0], u_light) {
+                    let cos = ls.dir.dot(n);
+                    if cos > 0.0 && ls.pdf > 0.0 && ls.radiance.max_element() > 0.0 {
                         let w = if opts.strategy == LightStrategy::Mis {
-                            balance.weight(0, &[ls.pdf, cos * FRAC_1_PI])
+                            Heuristic::Balance.weight(0, &[ls.pdf, cos * FRAC_1_PI])
                         } else {
                             1.0
                         };
-                        *term += beta * albedo * FRAC_1_PI * ls.radiance * (cos * w / ls.pdf);
+                        self.shadows.push(Shadow {
+                            sample: s,
+                            ray: Ray {
+                                origin,
+                                dir: ls.dir,
+                            },
+                            t_max: ls.distance * (1.0 - 1e-9),
+                            value: path.beta
+                                * albedo
+                                * FRAC_1_PI
+                                * ls.radiance
+                                * (cos * w / ls.pdf),
+                        });
                     }
                 }
             }
-        }
-        // Continue by cosine sampling: f cos / p = albedo.
-        let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(u_bsdf));
-        let cos = dir.dot(n);
-        if cos <= 0.0 {
-            break;
-        }
-        beta *= albedo;
-        ray = Ray { origin, dir };
-        rays += 1;
-        let next = scene.intersect(&ray, f64::INFINITY);
-        let p_bsdf = cos * FRAC_1_PI;
-        // Emission found by the BSDF sample, weighted against light sampling.
-        let weight = |p_light: f64| match opts.strategy {
-            LightStrategy::Bsdf => 1.0,
-            LightStrategy::Light => 0.0,
-            LightStrategy::Mis => balance.weight(1, &[p_light, p_bsdf]),
-        };
-        match next {
-            None => {
-                if let Some(env) = scene.environment {
-                    let p_light = environment_pdf(scene, dir) / n_lights;
-                    *term += beta * env.radiance(dir) * weight(p_light);
-                }
-                break;
+            // Continue by cosine sampling: f cos / p = albedo.
+            let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(u_bsdf));
+            let cos = dir.dot(n);
+            if cos > 0.0 {
+                path.beta *= albedo;
+                path.ray = Ray { origin, dir };
+                path.p_bsdf = cos * FRAC_1_PI;
+                path.u_roulette = u_misc[1];
+                self.next.push(s);
             }
-            Some((s, h)) => {
-                let le = scene.emitted(s, h.normal, -dir);
-                if le.max_element() > 0.0 {
-                    let cos_light = h.normal.dot(dir).abs();
-                    let p_light = h.t * h.t / (scene.shapes[s].area() * cos_light) / n_lights;
-                    *term += beta * le * weight(p_light);
-                }
-                shape = s;
-                hit = h;
-            }
-        }
-        if opts.russian_roulette && bounce >= 3 {
-            let q = beta.max_element().min(0.95);
-            if u_misc[1] >= q {
-                break;
-            }
-            beta /= q;
         }
     }
-    (terms.iter().sum(), rays)
+
+    /// Emission found by the continuing paths' BSDF samples (weighted against light sampling),
+    /// their new vertices, and Russian roulette; the survivors become the active paths.
+    fn gather(&mut self, scene: &Scene, opts: &RenderOptions, bounce: usize) {
+        let n_lights = light_count(scene) as f64;
+        self.active.clear();
+        for &s in &self.next {
+            let path = &mut self.paths[s];
+            let dir = path.ray.dir;
+            let weight = |p_light: f64| match opts.strategy {
+                LightStrategy::Bsdf => 1.0,
+                LightStrategy::Light => 0.0,
+                LightStrategy::Mis => Heuristic::Balance.weight(1, &[p_light, path.p_bsdf]),
+            };
+            let term = &mut self.terms[s * self.terms_n + bounce];
+            let Some((shape, hit)) = self.hits[s] else {
+                if let Some(env) = scene.environment {
+                    let p_light = environment_pdf(scene, dir) / n_lights;
+                    *term += path.beta * env.radiance(dir) * weight(p_light);
+                }
+                continue;
+            };
+            let le = scene.emitted(shape, hit.normal, -dir);
+            if le.max_element() > 0.0 {
+                let cos_light = hit.normal.dot(dir).abs();
+                let p_light = hit.t * hit.t / (scene.area(shape) * cos_light) / n_lights;
+                *term += path.beta * le * weight(p_light);
+            }
+            (path.shape, path.hit) = (shape, hit);
+            if opts.russian_roulette && bounce >= 3 {
+                let q = path.beta.max_element().min(0.95);
+                if path.u_roulette >= q {
+                    continue;
+                }
+                path.beta /= q;
+            }
+            self.active.push(s);
+        }
+    }
 }
 
 /// `E(p, n)` at a surface point of `scene` with visibility, by the renderer's own light
@@ -505,7 +631,7 @@ pub fn irradiance_at(
                     let le = scene.emitted(s, h.normal, -dir).x;
                     if le > 0.0 && cos > 0.0 {
                         let p_light = h.t * h.t
-                            / (scene.shapes[s].area() * h.normal.dot(dir).abs())
+                            / (scene.area(s) * h.normal.dot(dir).abs())
                             / light_count(scene) as f64;
                         let w = if strategy == LightStrategy::Mis {
                             Heuristic::Balance.weight(1, &[p_light, cos / PI])

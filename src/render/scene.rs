@@ -85,6 +85,9 @@ pub struct Scene {
     pub settings: Settings,
     /// Indices of emissive shapes.
     pub emitters: Vec<usize>,
+    /// Per shape, computed once for light sampling: the area and a flat shape's normal.
+    areas: Vec<f64>,
+    flat_normals: Vec<Option<DVec3>>,
     bvh: Bvh,
 }
 
@@ -155,6 +158,8 @@ impl Scene {
         let bvh = Bvh::new(&shapes);
         Ok(Scene {
             camera,
+            areas: shapes.iter().map(Shape::area).collect(),
+            flat_normals: shapes.iter().map(Shape::flat_normal).collect(),
             shapes,
             materials,
             environment,
@@ -174,6 +179,22 @@ impl Scene {
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
         self.bvh.occluded(&self.shapes, ray, t_max)
+    }
+
+    /// The surface area of shape `i`.
+    #[inline]
+    pub fn area(&self, i: usize) -> f64 {
+        self.areas[i]
+    }
+
+    /// A uniformly distributed point on shape `i` and its normal, as [`Shape::sample_area`]
+    /// (a flat shape's normal is not computed again).
+    #[inline]
+    pub fn sample_area(&self, i: usize, u: [f64; 2]) -> (DVec3, DVec3) {
+        match self.flat_normals[i] {
+            Some(normal) => (self.shapes[i].sample_point(u), normal),
+            None => self.shapes[i].sample_area(u),
+        }
     }
 
     /// The radiance emitted by shape `i` toward `w` from a point with geometric normal `n`.

@@ -128,6 +128,7 @@ impl Bvh {
     }
 
     /// The nearest hit below `t_max`: `(shape index, hit)`.
+    #[inline]
     pub fn intersect(&self, shapes: &[Shape], ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
         if shapes.len() <= LINEAR {
             let mut best = self.packed.nearest(ray, t_max);
@@ -177,6 +178,7 @@ impl Bvh {
     }
 
     /// Whether anything is hit below `t_max` (a shadow ray's question: no nearest hit needed).
+    #[inline]
     pub fn occluded(&self, shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
         if shapes.len() <= LINEAR {
             self.packed.any_hit(ray, t_max)

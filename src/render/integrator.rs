@@ -305,6 +305,7 @@ fn light_count(scene: &Scene) -> usize {
 }
 
 /// Samples one light uniformly, then a point on it by area (or a direction of the environment).
+#[inline]
 fn sample_light(scene: &Scene, x: DVec3, choice: f64, u: [f64; 2]) -> Option<LightSample> {
     let n = light_count(scene);
     if n == 0 {
@@ -368,6 +369,9 @@ struct Path {
     p_bsdf: f64,
     /// The sample's roulette number for this bounce.
     u_roulette: f64,
+    /// At the current vertex: the origin of rays leaving it, and the normal on their side.
+    origin: DVec3,
+    n: DVec3,
 }
 
 /// A shadow ray of sample `sample`, and what it adds to the current term when unblocked.
@@ -412,6 +416,8 @@ impl Wavefront {
             beta: DVec3::ONE,
             p_bsdf: 0.0,
             u_roulette: 0.0,
+            origin: DVec3::ZERO,
+            n: DVec3::Z,
         };
         Wavefront {
             paths: vec![path; spp],
@@ -489,6 +495,7 @@ impl Wavefront {
         self.next.clear();
         let base = 1 + (bounce - 1) * 3;
         let [bsdf, light, misc] = samples.pairs(opts, base);
+        // Two passes over the paths, each short enough for several iterations to be in flight.
         for &s in &self.active {
             let path = &mut self.paths[s];
             let (ray, hit) = (path.ray, path.hit);
@@ -499,8 +506,9 @@ impl Wavefront {
                 -hit.normal
             };
             let albedo = scene.materials[path.shape].albedo;
-            let (u_bsdf, u_light, u_misc) = (bsdf[s], light[s], misc[s]);
+            let (u_light, u_misc) = (light[s], misc[s]);
             let origin = x + n * EPSILON * (1.0 + x.abs().max_element());
+            (path.origin, path.n) = (origin, n);
             // Next-event estimation.
             if opts.strategy != LightStrategy::Bsdf {
                 if let Some(ls) = sample_light(scene, origin, u_misc[0], u_light) {
@@ -527,14 +535,18 @@ impl Wavefront {
                     }
                 }
             }
-            // Continue by cosine sampling: f cos / p = albedo.
-            let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(u_bsdf));
+        }
+        // Continue by cosine sampling: f cos / p = albedo.
+        for &s in &self.active {
+            let path = &mut self.paths[s];
+            let (origin, n) = (path.origin, path.n);
+            let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(bsdf[s]));
             let cos = dir.dot(n);
             if cos > 0.0 {
-                path.beta *= albedo;
+                path.beta *= scene.materials[path.shape].albedo;
                 path.ray = Ray { origin, dir };
                 path.p_bsdf = cos * FRAC_1_PI;
-                path.u_roulette = u_misc[1];
+                path.u_roulette = misc[s][1];
                 self.next.push(s);
             }
         }

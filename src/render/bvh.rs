@@ -177,6 +177,51 @@ impl Bvh {
         best
     }
 
+    /// [`intersect`](Self::intersect) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length): the quads of a small scene are tested eight rays at a time.
+    pub fn intersect_many(
+        &self,
+        shapes: &[Shape],
+        rays: &[(Ray, f64)],
+        out: &mut [Option<(usize, Hit)>],
+    ) {
+        if shapes.len() > LINEAR {
+            for (out, (ray, t_max)) in out.iter_mut().zip(rays) {
+                *out = self.intersect(shapes, ray, *t_max);
+            }
+            return;
+        }
+        self.packed.nearest_many(rays, out);
+        for (best, (ray, t_max)) in out.iter_mut().zip(rays) {
+            let mut t_max = best.map_or(*t_max, |(_, h)| h.t);
+            for &i in &self.rest {
+                if let Some(h) = shapes[i].intersect(ray, t_max) {
+                    t_max = h.t;
+                    *best = Some((i, h));
+                }
+            }
+        }
+    }
+
+    /// [`occluded`](Self::occluded) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length).
+    pub fn occluded_many(&self, shapes: &[Shape], rays: &[(Ray, f64)], out: &mut [bool]) {
+        if shapes.len() > LINEAR {
+            for (out, (ray, t_max)) in out.iter_mut().zip(rays) {
+                *out = self.occluded(shapes, ray, *t_max);
+            }
+            return;
+        }
+        self.packed.any_hit_many(rays, out);
+        for (blocked, (ray, t_max)) in out.iter_mut().zip(rays) {
+            *blocked = *blocked
+                || self
+                    .rest
+                    .iter()
+                    .any(|&i| shapes[i].intersect(ray, *t_max).is_some());
+        }
+    }
+
     /// Whether anything is hit below `t_max` (a shadow ray's question: no nearest hit needed).
     #[inline]
     pub fn occluded(&self, shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
@@ -227,7 +272,8 @@ mod tests {
 
     /// Both paths of `Bvh::intersect` (quad packets for small scenes, the hierarchy for large
     /// ones) find the shape that testing each shape alone finds, at the same distance within
-    /// the `2^-46` rounding of the packets' search key, and `occluded` agrees with them. Where
+    /// the `2^-46` rounding of the packets' search key, and `occluded` and the batch queries
+    /// agree with them. Where
     /// two shapes coincide (a box standing on the floor, seen from inside the box) either is
     /// right: those ties are allowed, at equal distance, and must stay rare.
     #[test]

@@ -173,22 +173,66 @@ impl QuadPacket {
         QuadPacket(lanes)
     }
 
-    /// The distance along `o + t d` to the quad in lane `k` where the ray hits it beyond
-    /// `EPSILON`, else `∞`. Branch-free, so that a loop over the lanes vectorizes; evaluated
-    /// alone for one lane it gives the same bits (no fused operations).
+    /// Lane `k`'s quad.
+    #[inline(always)]
+    fn quad(&self, k: usize) -> QuadRow {
+        let [c, n, w1, w2] = &self.0;
+        let at = |v: &[[f64; LANES]; 3]| [v[0][k], v[1][k], v[2][k]];
+        [at(c), at(n), at(w1), at(w2)]
+    }
+
+    /// The distance to the quad in lane `k` (see [`quad_distance`]).
     #[inline(always)]
     fn distance(&self, k: usize, o: [f64; 3], d: [f64; 3]) -> f64 {
-        let [c, n, w1, w2] = &self.0;
-        let (cx, cy, cz) = (c[0][k] - o[0], c[1][k] - o[1], c[2][k] - o[2]);
-        let num = cx * n[0][k] + cy * n[1][k] + cz * n[2][k];
-        let den = d[0] * n[0][k] + d[1] * n[1][k] + d[2] * n[2][k];
-        let t = num / den;
-        // The hit point relative to the corner: t·d − (c − o).
-        let (qx, qy, qz) = (t * d[0] - cx, t * d[1] - cy, t * d[2] - cz);
-        let u = qx * w1[0][k] + qy * w1[1][k] + qz * w1[2][k];
-        let v = qx * w2[0][k] + qy * w2[1][k] + qz * w2[2][k];
-        let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (t > EPSILON);
-        if inside { t } else { f64::INFINITY }
+        quad_distance(self.quad(k), o, d)
+    }
+}
+
+/// One quad's `[corner, n, w1, w2]` (see [`QuadFrame`]), each `[x, y, z]`.
+type QuadRow = [[f64; 3]; 4];
+
+/// The distance along `o + t d` to the quad `q` where the ray hits it beyond `EPSILON`, else
+/// `∞`. Branch-free, so that loops over quads or over rays vectorize; every caller gets the
+/// same bits for the same quad and ray (no fused operations).
+#[inline(always)]
+fn quad_distance(q: QuadRow, o: [f64; 3], d: [f64; 3]) -> f64 {
+    let [c, n, w1, w2] = q;
+    let (cx, cy, cz) = (c[0] - o[0], c[1] - o[1], c[2] - o[2]);
+    let num = cx * n[0] + cy * n[1] + cz * n[2];
+    let den = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+    let t = num / den;
+    // The hit point relative to the corner: t·d − (c − o).
+    let (qx, qy, qz) = (t * d[0] - cx, t * d[1] - cy, t * d[2] - cz);
+    let u = qx * w1[0] + qy * w1[1] + qz * w1[2];
+    let v = qx * w2[0] + qy * w2[1] + qz * w2[2];
+    let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (t > EPSILON);
+    if inside { t } else { f64::INFINITY }
+}
+
+/// Up to [`LANES`] rays with their ends `t_max`, stored component-wise for the ray-major
+/// kernels (unused lanes repeat the first ray).
+struct RayBatch {
+    o: [[f64; LANES]; 3],
+    d: [[f64; LANES]; 3],
+    t_max: [f64; LANES],
+}
+
+impl RayBatch {
+    fn new(rays: &[(Ray, f64)]) -> Self {
+        let mut batch = RayBatch {
+            o: [[0.0; LANES]; 3],
+            d: [[0.0; LANES]; 3],
+            t_max: [0.0; LANES],
+        };
+        for r in 0..LANES {
+            let (ray, t_max) = rays.get(r).unwrap_or(&rays[0]);
+            for axis in 0..3 {
+                batch.o[axis][r] = ray.origin[axis];
+                batch.d[axis][r] = ray.dir[axis];
+            }
+            batch.t_max[r] = *t_max;
+        }
+        batch
     }
 }
 
@@ -198,6 +242,8 @@ impl QuadPacket {
 #[derive(Clone, Debug, Default)]
 pub struct QuadPacks {
     packets: Vec<QuadPacket>,
+    /// The number of quads (the lanes after them are padding).
+    len: usize,
     /// The caller's index and the unit normal of each lane (`8 · packet + lane`).
     lanes: Vec<(usize, DVec3)>,
 }
@@ -218,6 +264,7 @@ impl QuadPacks {
         );
         let pad = (usize::MAX, DVec3::ZERO);
         QuadPacks {
+            len: quads.len(),
             packets: quads
                 .chunks(LANES)
                 .map(|chunk| QuadPacket::new(&chunk.iter().map(|(_, q)| *q).collect::<Vec<_>>()))
@@ -262,6 +309,30 @@ impl QuadPacks {
             t_max,
         )
     }
+
+    /// [`nearest`](Self::nearest) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length), eight rays at a time: the same hits, bit for bit.
+    pub fn nearest_many(&self, rays: &[(Ray, f64)], out: &mut [Option<(usize, Hit)>]) {
+        for (rays, out) in rays.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            let keys = nearest_keys(&self.packets, self.len, &RayBatch::new(rays));
+            for (key, out) in keys.into_iter().zip(out) {
+                *out = (key != u64::MAX).then(|| {
+                    let (index, normal) = self.lanes[(key & LANE_MASK) as usize];
+                    let t = f64::from_bits(key & !LANE_MASK);
+                    (index, Hit { t, normal })
+                });
+            }
+        }
+    }
+
+    /// [`any_hit`](Self::any_hit) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length), eight rays at a time.
+    pub fn any_hit_many(&self, rays: &[(Ray, f64)], out: &mut [bool]) {
+        for (rays, out) in rays.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            let hits = any_hits(&self.packets, self.len, &RayBatch::new(rays));
+            out.copy_from_slice(&hits[..out.len()]);
+        }
+    }
 }
 
 /// Lane numbers live in the low bits of the search key.
@@ -287,6 +358,50 @@ fn nearest_lane(packets: &[QuadPacket], o: [f64; 3], d: [f64; 3], t_max: f64) ->
         }
     }
     best.into_iter().min().unwrap_or(u64::MAX)
+}
+
+/// The ray-major form of [`nearest_lane`]: the eight rays of `batch` in the vector lanes, one
+/// quad (of the first `len`) at a time, the same keys bit for bit.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn nearest_keys(packets: &[QuadPacket], len: usize, batch: &RayBatch) -> [u64; LANES] {
+    let mut best = [u64::MAX; LANES];
+    let (o, d, t_max) = (&batch.o, &batch.d, &batch.t_max);
+    for lane in 0..len {
+        let quad = packets[lane / LANES].quad(lane % LANES);
+        for r in 0..LANES {
+            let t = quad_distance(
+                quad,
+                [o[0][r], o[1][r], o[2][r]],
+                [d[0][r], d[1][r], d[2][r]],
+            );
+            let lane_key = t.to_bits() & !LANE_MASK | lane as u64;
+            best[r] = best[r].min(if t < t_max[r] { lane_key } else { u64::MAX });
+        }
+    }
+    best
+}
+
+/// The ray-major form of [`any_lane`] for the eight rays of `batch` (stopping once all are
+/// blocked).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx512bw"))]
+fn any_hits(packets: &[QuadPacket], len: usize, batch: &RayBatch) -> [bool; LANES] {
+    let mut hit = [false; LANES];
+    let (o, d, t_max) = (&batch.o, &batch.d, &batch.t_max);
+    for lane in 0..len {
+        let quad = packets[lane / LANES].quad(lane % LANES);
+        for r in 0..LANES {
+            let t = quad_distance(
+                quad,
+                [o[0][r], o[1][r], o[2][r]],
+                [d[0][r], d[1][r], d[2][r]],
+            );
+            hit[r] |= t < t_max[r];
+        }
+        if hit == [true; LANES] {
+            break;
+        }
+    }
+    hit
 }
 
 /// Whether the ray hits a packed quad below `t_max` (stopping after the first packet with a

@@ -374,12 +374,10 @@ struct Path {
     n: DVec3,
 }
 
-/// A shadow ray of sample `sample`, and what it adds to the current term when unblocked.
+/// What the shadow ray of sample `sample` adds to the current term when unblocked.
 #[derive(Clone, Copy, Debug)]
 struct Shadow {
     sample: usize,
-    ray: Ray,
-    t_max: f64,
     value: DVec3,
 }
 
@@ -395,6 +393,10 @@ struct Wavefront {
     active: Vec<usize>,
     next: Vec<usize>,
     shadows: Vec<Shadow>,
+    /// Rays to test as one batch (`(ray, t_max)`), and the answers.
+    queries: Vec<(Ray, f64)>,
+    found: Vec<Option<(usize, Hit)>>,
+    blocked: Vec<bool>,
     /// `terms[s · (max_depth + 1) + k]`: sample `s`'s estimate of `Rᵏ Le`.
     terms: Vec<DVec3>,
     terms_n: usize,
@@ -425,6 +427,9 @@ impl Wavefront {
             active: Vec::with_capacity(spp),
             next: Vec::with_capacity(spp),
             shadows: Vec::with_capacity(spp),
+            queries: Vec::with_capacity(spp),
+            found: vec![None; spp],
+            blocked: vec![false; spp],
             terms: vec![DVec3::ZERO; spp * terms_n],
             terms_n,
         }
@@ -447,9 +452,10 @@ impl Wavefront {
         for (path, film) in self.paths.iter_mut().zip(film) {
             path.ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
         }
-        for (hit, path) in self.hits.iter_mut().zip(&self.paths) {
-            *hit = scene.intersect(&path.ray, f64::INFINITY);
-        }
+        self.queries.clear();
+        self.queries
+            .extend(self.paths.iter().map(|p| (p.ray, f64::INFINITY)));
+        scene.intersect_many(&self.queries, &mut self.hits);
         let mut rays = spp as u64;
         self.active.clear();
         for (s, path) in self.paths.iter_mut().enumerate() {
@@ -469,13 +475,23 @@ impl Wavefront {
             }
             self.shade(scene, opts, bounce, samples);
             rays += (self.shadows.len() + self.next.len()) as u64;
-            for sh in &self.shadows {
-                if !scene.occluded(&sh.ray, sh.t_max) {
+            // The shadow rays (queued by `shade`), as one batch.
+            let blocked = &mut self.blocked[..self.shadows.len()];
+            scene.occluded_many(&self.queries, blocked);
+            for (sh, &blocked) in self.shadows.iter().zip(&*blocked) {
+                if !blocked {
                     self.terms[sh.sample * terms_n + bounce] += sh.value;
                 }
             }
-            for &s in &self.next {
-                self.hits[s] = scene.intersect(&self.paths[s].ray, f64::INFINITY);
+            // The continuing rays, as one batch.
+            self.queries.clear();
+            let paths = &self.paths;
+            self.queries
+                .extend(self.next.iter().map(|&s| (paths[s].ray, f64::INFINITY)));
+            let found = &mut self.found[..self.next.len()];
+            scene.intersect_many(&self.queries, found);
+            for (&s, &hit) in self.next.iter().zip(&*found) {
+                self.hits[s] = hit;
             }
             self.gather(scene, opts, bounce);
         }
@@ -483,7 +499,8 @@ impl Wavefront {
     }
 
     /// At the vertices of the active paths: the light sample and its shadow ray (queued in
-    /// `shadows`), and the continuation by cosine sampling (the paths that go on, in `next`).
+    /// `shadows` and `queries`), and the continuation by cosine sampling (the paths that go on,
+    /// in `next`).
     fn shade(
         &mut self,
         scene: &Scene,
@@ -492,6 +509,7 @@ impl Wavefront {
         samples: &mut PixelSamples,
     ) {
         self.shadows.clear();
+        self.queries.clear();
         self.next.clear();
         let base = 1 + (bounce - 1) * 3;
         let [bsdf, light, misc] = samples.pairs(opts, base);
@@ -519,13 +537,13 @@ impl Wavefront {
                         } else {
                             1.0
                         };
+                        let shadow = Ray {
+                            origin,
+                            dir: ls.dir,
+                        };
+                        self.queries.push((shadow, ls.distance * (1.0 - 1e-9)));
                         self.shadows.push(Shadow {
                             sample: s,
-                            ray: Ray {
-                                origin,
-                                dir: ls.dir,
-                            },
-                            t_max: ls.distance * (1.0 - 1e-9),
                             value: path.beta
                                 * albedo
                                 * FRAC_1_PI

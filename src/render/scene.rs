@@ -175,6 +175,18 @@ impl Scene {
         self.bvh.intersect(&self.shapes, ray, t_max)
     }
 
+    /// [`intersect`](Self::intersect) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length); faster than one at a time.
+    pub fn intersect_many(&self, rays: &[(Ray, f64)], out: &mut [Option<(usize, Hit)>]) {
+        self.bvh.intersect_many(&self.shapes, rays, out);
+    }
+
+    /// [`occluded`](Self::occluded) for each `(ray, t_max)` of `rays`, into `out` (of the same
+    /// length); faster than one at a time.
+    pub fn occluded_many(&self, rays: &[(Ray, f64)], out: &mut [bool]) {
+        self.bvh.occluded_many(&self.shapes, rays, out);
+    }
+
     /// Whether the ray hits anything below `t_max`.
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {

@@ -24,27 +24,30 @@ pub fn square_to_uniform_disk(u: [f64; 2]) -> DVec2 {
     }
 }
 
+/// fdlibm's sine kernel coefficients `S1 … S6` (`k_sin.c`), from their bit patterns.
+const S: [f64; 6] = [
+    f64::from_bits(0xBFC5_5555_5555_5549),
+    f64::from_bits(0x3F81_1111_1110_F8A6),
+    f64::from_bits(0xBF2A_01A0_19C1_61D5),
+    f64::from_bits(0x3EC7_1DE3_57B1_FE7D),
+    f64::from_bits(0xBE5A_E5E6_8A2B_9CEB),
+    f64::from_bits(0x3DE5_D93A_5ACF_D57C),
+];
+/// fdlibm's cosine kernel coefficients `C1 … C6` (`k_cos.c`), from their bit patterns.
+const C: [f64; 6] = [
+    f64::from_bits(0x3FA5_5555_5555_554C),
+    f64::from_bits(0xBF56_C16C_16C1_5177),
+    f64::from_bits(0x3EFA_01A0_19CB_1590),
+    f64::from_bits(0xBE92_7E4F_809C_52AD),
+    f64::from_bits(0x3E21_EE9E_BDB4_B1C4),
+    f64::from_bits(0xBDA8_FAE9_BE88_38D4),
+];
+
 /// `(cos x, sin x)` for `|x| ≤ π/4`: the minimax kernels of fdlibm (`k_cos.c`, `k_sin.c`, as in
 /// musl and FreeBSD), accurate to within an ulp on that interval. The concentric map only needs
 /// this interval, so the range reduction and the call of a general `sin_cos` are skipped.
 #[inline]
 fn cos_sin_quarter(x: f64) -> (f64, f64) {
-    const S: [f64; 6] = [
-        -1.666_666_666_666_663_243_48e-1,
-        8.333_333_333_322_489_461_24e-3,
-        -1.984_126_982_985_794_931_34e-4,
-        2.755_731_370_707_006_767_89e-6,
-        -2.505_076_025_340_686_341_95e-8,
-        1.589_690_995_211_550_102_21e-10,
-    ];
-    const C: [f64; 6] = [
-        4.166_666_666_666_660_190_37e-2,
-        -1.388_888_888_887_410_957_49e-3,
-        2.480_158_728_947_672_941_78e-5,
-        -2.755_731_435_139_066_330_35e-7,
-        2.087_572_321_298_174_827_90e-9,
-        -1.135_964_755_778_819_482_65e-11,
-    ];
     let z = x * x;
     let w = z * z;
     let r = S[1] + z * (S[2] + z * S[3]) + z * w * (S[4] + z * S[5]);
@@ -110,5 +113,33 @@ mod tests {
             );
         }
         assert_eq!(cos_sin_quarter(0.0), (1.0, 0.0));
+    }
+
+    /// The bit patterns are fdlibm's decimal coefficients.
+    #[test]
+    fn kernel_coefficients_are_fdlibms() {
+        let decimal = |v: &[&str]| {
+            v.iter()
+                .map(|x| x.parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        };
+        let s = [
+            "-1.66666666666666324348e-01",
+            "8.33333333332248946124e-03",
+            "-1.98412698298579493134e-04",
+            "2.75573137070700676789e-06",
+            "-2.50507602534068634195e-08",
+            "1.58969099521155010221e-10",
+        ];
+        let c = [
+            "4.16666666666666019037e-02",
+            "-1.38888888888741095749e-03",
+            "2.48015872894767294178e-05",
+            "-2.75573143513906633035e-07",
+            "2.08757232129817482790e-09",
+            "-1.13596475577881948265e-11",
+        ];
+        assert_eq!(decimal(&s), S);
+        assert_eq!(decimal(&c), C);
     }
 }

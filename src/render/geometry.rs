@@ -259,9 +259,16 @@ impl RayBatch {
             for axis in 0..3 {
                 batch.o[axis][r] = ray.origin[axis];
                 batch.d[axis][r] = ray.dir[axis];
-                batch.inv_d[axis][r] = 1.0 / ray.dir[axis];
             }
             batch.t_max[r] = *t_max;
+        }
+        for (inv, d) in batch
+            .inv_d
+            .iter_mut()
+            .flatten()
+            .zip(batch.d.iter().flatten())
+        {
+            *inv = 1.0 / d;
         }
         batch
     }

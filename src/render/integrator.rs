@@ -334,7 +334,7 @@ fn sample_light(scene: &Scene, x: DVec3, choice: f64, u: [f64; 2]) -> Option<Lig
     let (p, normal) = scene.sample_area(i, u);
     let to = p - x;
     let distance = to.length();
-    let dir = to / distance;
+    let dir = to * (1.0 / distance);
     let cos_light = normal.dot(-dir).abs();
     if cos_light <= 0.0 || distance <= 0.0 {
         return None;
@@ -594,7 +594,7 @@ impl Wavefront {
             let le = scene.emitted(shape, hit.normal, -dir);
             if le.max_element() > 0.0 {
                 let cos_light = hit.normal.dot(dir).abs();
-                let p_light = hit.t * hit.t / (scene.area(shape) * cos_light) / n_lights;
+                let p_light = hit.t * hit.t / (scene.area(shape) * cos_light * n_lights);
                 *term += path.beta * le * weight(p_light);
             }
             (path.shape, path.hit) = (shape, hit);

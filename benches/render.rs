@@ -19,7 +19,7 @@ fn cornell(c: &mut Criterion) {
         scramble: None,
         seed: 0,
         strategy: LightStrategy::Mis,
-        russian_roulette: false,
+        russian_roulette: None,
     };
     let mut group = c.benchmark_group("render_cornell");
     group.sample_size(10);

@@ -38,7 +38,7 @@ fn main() {
             scramble: None,
             seed: 1,
             strategy: LightStrategy::Bsdf,
-            russian_roulette: false,
+            russian_roulette: None,
         };
         let r = render(&scene, &opts, || {}).expect("16 = 4² suits every sampler");
         let err = r.image.rmse(&exact).expect("same size");

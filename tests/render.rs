@@ -18,7 +18,7 @@ fn opts(spp: u32, max_depth: u32, sampler: SamplerKind, strategy: LightStrategy)
         scramble: None,
         seed: 1,
         strategy,
-        russian_roulette: false,
+        russian_roulette: None,
     }
 }
 
@@ -318,16 +318,26 @@ fn images_are_identical_for_one_and_two_threads() {
     }
 }
 
+/// Roulette from vertex 3 keeps the enclosure's exact value and traces fewer rays than
+/// tracing every path to the end.
 #[test]
 fn russian_roulette_stays_unbiased() {
     let (a, le) = (0.7, 1.0);
     let scene = enclosure(a, le);
     let exact = le * (1.0 - a.powi(9)) / (1.0 - a);
+    let full = opts(64, 8, SamplerKind::Uniform, LightStrategy::Bsdf);
     let o = RenderOptions {
-        russian_roulette: true,
-        ..opts(64, 8, SamplerKind::Uniform, LightStrategy::Bsdf)
+        russian_roulette: Some(3),
+        ..full
     };
     let r = render(&scene, &o, || {}).unwrap();
+    let all = render(&scene, &full, || {}).unwrap();
+    assert!(
+        r.rays < all.rays * 9 / 10,
+        "{} vs {} rays",
+        r.rays,
+        all.rays
+    );
     let (m, e) = mean_and_error(&r);
     assert!(
         (m.x - exact).abs() <= 5.0 * e.x,

@@ -161,7 +161,7 @@ fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult 
         scramble: None,
         seed: 0,
         strategy: LightStrategy::Mis,
-        russian_roulette: false,
+        russian_roulette: None,
     };
     for &(threads, ref pool) in pools {
         let start = Instant::now();

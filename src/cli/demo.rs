@@ -153,7 +153,7 @@ fn options(
         scramble: None,
         seed,
         strategy: LightStrategy::Mis,
-        russian_roulette: false,
+        russian_roulette: None,
     }
 }
 

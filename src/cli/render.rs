@@ -34,9 +34,10 @@ pub struct Args {
     /// Direct light: bsdf, light or mis.
     #[arg(long, default_value = "mis", value_name = "NAME")]
     strategy: LightStrategy,
-    /// Russian roulette after three bounces (unbiased).
-    #[arg(long)]
-    russian_roulette: bool,
+    /// Russian roulette from path vertex DEPTH on (unbiased; the camera ray's hit is vertex 1);
+    /// without a value, from vertex 5 as Mitsuba 3's path tracer does by default.
+    #[arg(long, value_name = "DEPTH", num_args = 0..=1, default_missing_value = "5")]
+    russian_roulette: Option<u32>,
     /// Output image: .png (sRGB), .pfm or .exr (linear).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
@@ -64,6 +65,8 @@ struct Report {
     height: u32,
     spp: u32,
     max_depth: u32,
+    /// The vertex Russian roulette starts at; `null` without roulette.
+    russian_roulette: Option<u32>,
     sampler: String,
     seconds: f64,
     rays: u64,
@@ -127,6 +130,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         height: opts.height,
         spp: opts.spp,
         max_depth: opts.max_depth,
+        russian_roulette: opts.russian_roulette,
         sampler: opts.sampler.to_string(),
         seconds,
         rays: r.rays,

@@ -75,9 +75,10 @@ pub struct RenderOptions {
     pub seed: u64,
     /// Direct-light estimation.
     pub strategy: LightStrategy,
-    /// Russian roulette after three bounces (survival `min(0.95, max β)`, weight `1/q`:
-    /// unbiased).
-    pub russian_roulette: bool,
+    /// Russian roulette from path vertex `k` on (`Some(k)`; the camera ray's hit is vertex 1):
+    /// after the BSDF sample there, the path goes on with probability `q = min(0.95, max β)`
+    /// and weight `1/q` (unbiased). `Some(5)` is Mitsuba 3's default (`rr_depth = 5`).
+    pub russian_roulette: Option<u32>,
 }
 
 /// A finished render.
@@ -367,8 +368,6 @@ struct Path {
     beta: DVec3,
     /// The cosine-sampling density of the ray's direction (for MIS at the hit it finds).
     p_bsdf: f64,
-    /// The sample's roulette number for this bounce.
-    u_roulette: f64,
     /// At the current vertex: the origin of rays leaving it, and the normal on their side.
     origin: DVec3,
     n: DVec3,
@@ -417,7 +416,6 @@ impl Wavefront {
             },
             beta: DVec3::ONE,
             p_bsdf: 0.0,
-            u_roulette: 0.0,
             origin: DVec3::ZERO,
             n: DVec3::Z,
         };
@@ -499,8 +497,8 @@ impl Wavefront {
     }
 
     /// At the vertices of the active paths: the light sample and its shadow ray (queued in
-    /// `shadows` and `queries`), and the continuation by cosine sampling (the paths that go on,
-    /// in `next`).
+    /// `shadows` and `queries`), and the continuation by cosine sampling, then Russian roulette
+    /// if asked for (the paths that go on, in `next`).
     fn shade(
         &mut self,
         scene: &Scene,
@@ -560,18 +558,25 @@ impl Wavefront {
             let (origin, n) = (path.origin, path.n);
             let dir = Frame::new(n).to_world(square_to_cosine_hemisphere(bsdf[s]));
             let cos = dir.dot(n);
-            if cos > 0.0 {
-                path.beta *= scene.materials[path.shape].albedo;
-                path.ray = Ray { origin, dir };
-                path.p_bsdf = cos * FRAC_1_PI;
-                path.u_roulette = misc[s][1];
-                self.next.push(s);
+            if cos <= 0.0 {
+                continue;
             }
+            path.beta *= scene.materials[path.shape].albedo;
+            if opts.russian_roulette.is_some_and(|k| bounce >= k as usize) {
+                let q = path.beta.max_element().min(0.95);
+                if misc[s][1] >= q {
+                    continue;
+                }
+                path.beta /= q;
+            }
+            path.ray = Ray { origin, dir };
+            path.p_bsdf = cos * FRAC_1_PI;
+            self.next.push(s);
         }
     }
 
-    /// Emission found by the continuing paths' BSDF samples (weighted against light sampling),
-    /// their new vertices, and Russian roulette; the survivors become the active paths.
+    /// Emission found by the continuing paths' BSDF samples (weighted against light sampling)
+    /// and their new vertices; those paths become the active ones.
     fn gather(&mut self, scene: &Scene, opts: &RenderOptions, bounce: usize) {
         let n_lights = light_count(scene) as f64;
         self.active.clear();
@@ -598,13 +603,6 @@ impl Wavefront {
                 *term += path.beta * le * weight(p_light);
             }
             (path.shape, path.hit) = (shape, hit);
-            if opts.russian_roulette && bounce >= 3 {
-                let q = path.beta.max_element().min(0.95);
-                if path.u_roulette >= q {
-                    continue;
-                }
-                path.beta /= q;
-            }
             self.active.push(s);
         }
     }

@@ -421,7 +421,7 @@ fn any_hits(axis: &[Vec<AxisQuad>; 3], general: &[QuadRow], batch: &RayBatch) ->
         for (r, hit) in hit.iter_mut().enumerate() {
             *hit |= t[r] < batch.t_max[r];
         }
-        hit == [true; LANES]
+        hit.iter().fold(true, |all, &h| all & h)
     };
     // Each `any` stops at the quad after which every ray is blocked, and skips the rest.
     let _ = axis[0]

@@ -124,7 +124,7 @@ struct PixelSamples {
     /// `table[k · spp + s]`: pair `k`'s point for sample `s`.
     table: Vec<[f64; 2]>,
     /// One design's points in their own order.
-    scratch: Vec<f64>,
+    scratch: Vec<[f64; 2]>,
     /// The sample order of a shuffled design.
     order: Vec<u32>,
     filled: Vec<bool>,
@@ -136,7 +136,7 @@ impl PixelSamples {
         PixelSamples {
             spp,
             table: vec![[0.0; 2]; pairs * spp],
-            scratch: vec![0.0; spp * 2],
+            scratch: vec![[0.0; 2]; spp],
             order: vec![0; spp],
             filled: vec![false; pairs],
             pixel: 0,
@@ -160,17 +160,14 @@ impl PixelSamples {
             .expect("the design was checked before rendering");
         // The whole design by the fast block path, then shuffled into place: the film pair keeps
         // its order, the others are permuted against it.
-        design.fill(0, &mut self.scratch);
+        design.fill(0, self.scratch.as_flattened_mut());
         let table = &mut self.table[k * spp..(k + 1) * spp];
         if k == 0 {
-            for (out, x) in table.iter_mut().zip(self.scratch.chunks_exact(2)) {
-                *out = [x[0], x[1]];
-            }
+            table.copy_from_slice(&self.scratch);
         } else {
             permutation(&mut self.order, key as u32);
             for (out, &i) in table.iter_mut().zip(&self.order) {
-                let i = i as usize;
-                *out = [self.scratch[2 * i], self.scratch[2 * i + 1]];
+                *out = self.scratch[i as usize];
             }
         }
         self.filled[k] = true;

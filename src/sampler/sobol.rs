@@ -2,7 +2,8 @@
 
 use super::hash::{owen_scramble_reversed, splitmix, stream_key};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
-use std::sync::{Arc, OnceLock};
+use std::borrow::Cow;
+use std::sync::OnceLock;
 
 /// The widest group of dimensions filled together, and the padding of the tables.
 const PAD: usize = 64;
@@ -45,8 +46,9 @@ const INV_2_32: f64 = 1.0 / 4_294_967_296.0;
 pub struct Sobol {
     dim: usize,
     n: u64,
-    /// Bit-reversed direction numbers, `[bit · dim + j]`, 32 bits.
-    directions: Arc<[u32]>,
+    /// Bit-reversed direction numbers, `[bit · dim + j]`, 32 bits (borrowed from a table laid
+    /// out once per process for small dimensions).
+    directions: Cow<'static, [u32]>,
     /// The scramble key, `None` when unscrambled; dimension `j` uses [`dim_key`]`(key, j)`.
     key: Option<u64>,
 }
@@ -93,19 +95,20 @@ fn dim_key(key: u64, j: usize) -> u32 {
 ///
 /// The Joe–Kuo table is parsed once per process (the 1000-dimension table when it suffices);
 /// each call then lays out the numbers for its own dimension.
-fn directions(dim: usize) -> Arc<[u32]> {
-    // Small dimensions are laid out once per process and shared (renderers build a 2-D design
-    // per pixel and dimension pair).
+fn directions(dim: usize) -> Cow<'static, [u32]> {
+    // Small dimensions are laid out once per process and borrowed (renderers build a 2-D
+    // design per pixel and dimension pair: no allocation, and no shared reference count for
+    // the threads to contend on).
     const SHARED: usize = 16;
-    static LAID_OUT: [OnceLock<Arc<[u32]>>; SHARED + 1] = [const { OnceLock::new() }; SHARED + 1];
+    static LAID_OUT: [OnceLock<Vec<u32>>; SHARED + 1] = [const { OnceLock::new() }; SHARED + 1];
     if dim <= SHARED {
-        return Arc::clone(LAID_OUT[dim].get_or_init(|| lay_out(dim)));
+        return Cow::Borrowed(LAID_OUT[dim].get_or_init(|| lay_out(dim)));
     }
-    lay_out(dim)
+    Cow::Owned(lay_out(dim))
 }
 
 /// The direction table of `dim` dimensions in this sampler's layout.
-fn lay_out(dim: usize) -> Arc<[u32]> {
+fn lay_out(dim: usize) -> Vec<u32> {
     use sobol::params::JoeKuoD6;
     static STANDARD: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
     static EXTENDED: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
@@ -129,7 +132,7 @@ fn lay_out(dim: usize) -> Arc<[u32]> {
             out[bit * dim + j] = v.reverse_bits();
         }
     }
-    out.into()
+    out
 }
 
 impl Sampler for Sobol {

@@ -256,19 +256,13 @@ impl RayBatch {
         };
         for r in 0..LANES {
             let (ray, t_max) = rays.get(r).unwrap_or(&rays[0]);
+            let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
             for axis in 0..3 {
-                batch.o[axis][r] = ray.origin[axis];
-                batch.d[axis][r] = ray.dir[axis];
+                batch.o[axis][r] = o[axis];
+                batch.d[axis][r] = d[axis];
+                batch.inv_d[axis][r] = 1.0 / d[axis];
             }
             batch.t_max[r] = *t_max;
-        }
-        for (inv, d) in batch
-            .inv_d
-            .iter_mut()
-            .flatten()
-            .zip(batch.d.iter().flatten())
-        {
-            *inv = 1.0 / d;
         }
         batch
     }

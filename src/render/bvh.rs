@@ -25,7 +25,7 @@ pub struct Bvh {
     order: Vec<usize>,
     /// Quads prepared for intersection (`None` for other shapes).
     quads: Vec<Option<QuadFrame>>,
-    /// For small scenes: every quad in packets of eight, and the other shapes.
+    /// For small scenes: every quad, tested eight rays at a time, and the other shapes.
     packed: QuadPacks,
     rest: Vec<usize>,
 }
@@ -270,12 +270,12 @@ mod tests {
             .collect()
     }
 
-    /// Both paths of `Bvh::intersect` (quad packets for small scenes, the hierarchy for large
-    /// ones) find the shape that testing each shape alone finds, at the same distance within
-    /// the `2^-46` rounding of the packets' search key, and `occluded` and the batch queries
-    /// agree with them. Where
-    /// two shapes coincide (a box standing on the floor, seen from inside the box) either is
-    /// right: those ties are allowed, at equal distance, and must stay rare.
+    /// Both paths of `Bvh::intersect` (the packed quads for small scenes, the hierarchy for
+    /// large ones) find the shape that testing each shape alone finds, at the same distance
+    /// within the `2^-46` rounding of the quads' search key, and `occluded` and the batch
+    /// queries agree with them. Where two shapes coincide (a box standing on the floor, seen
+    /// from inside the box) either is right: those ties are allowed, at equal distance, and
+    /// must stay rare.
     #[test]
     fn agrees_with_testing_every_shape() {
         let cornell = Scene::builtin("cornell").unwrap().shapes;

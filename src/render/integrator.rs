@@ -173,16 +173,18 @@ impl PixelSamples {
         self.filled[k] = true;
     }
 
-    /// The designs of pairs `first .. first + N` for the current pixel, one `[f64; 2]` per
-    /// sample each, built on first use.
-    fn pairs<const N: usize>(&mut self, opts: &RenderOptions, first: usize) -> [&[[f64; 2]]; N] {
-        for k in first..first + N {
+    /// Builds the designs of `pairs` for the current pixel where they are not built yet.
+    fn build(&mut self, opts: &RenderOptions, pairs: impl IntoIterator<Item = usize>) {
+        for k in pairs {
             if !self.filled[k] {
                 self.fill(opts, k);
             }
         }
-        let spp = self.spp;
-        std::array::from_fn(|i| &self.table[(first + i) * spp..(first + i + 1) * spp])
+    }
+
+    /// Pair `k`'s design, one `[f64; 2]` per sample, if built for the current pixel.
+    fn design(&self, k: usize) -> Option<&[[f64; 2]]> {
+        self.filled[k].then(|| &self.table[k * self.spp..(k + 1) * self.spp])
     }
 }
 
@@ -443,7 +445,8 @@ impl Wavefront {
         let terms_n = self.terms_n;
         let spp = self.paths.len();
         self.terms.fill(DVec3::ZERO);
-        let [film] = samples.pairs(opts, 0);
+        samples.build(opts, [0]);
+        let film = samples.design(0).expect("built");
         for (path, film) in self.paths.iter_mut().zip(film) {
             path.ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
         }
@@ -507,7 +510,16 @@ impl Wavefront {
         self.queries.clear();
         self.next.clear();
         let base = 1 + (bounce - 1) * 3;
-        let [bsdf, light, misc] = samples.pairs(opts, base);
+        // The third pair (light choice, roulette) is read only with several lights or with
+        // roulette; unread designs are not built.
+        let misc_read = light_count(scene) > 1 || opts.russian_roulette.is_some();
+        samples.build(opts, [base, base + 1]);
+        if misc_read {
+            samples.build(opts, [base + 2]);
+        }
+        let (bsdf, light) = (samples.design(base), samples.design(base + 1));
+        let (bsdf, light) = (bsdf.expect("built"), light.expect("built"));
+        let misc = samples.design(base + 2);
         // Two passes over the paths, each short enough for several iterations to be in flight.
         for &s in &self.active {
             let path = &mut self.paths[s];
@@ -519,12 +531,14 @@ impl Wavefront {
                 -hit.normal
             };
             let albedo = scene.materials[path.shape].albedo;
-            let (u_light, u_misc) = (light[s], misc[s]);
+            let u_light = light[s];
+            // With one light (or none) the choice is not needed: light 0.
+            let choice = misc.map_or(0.0, |m| m[s][0]);
             let origin = x + n * EPSILON * (1.0 + x.abs().max_element());
             (path.origin, path.n) = (origin, n);
             // Next-event estimation.
             if opts.strategy != LightStrategy::Bsdf {
-                if let Some(ls) = sample_light(scene, origin, u_misc[0], u_light) {
+                if let Some(ls) = sample_light(scene, origin, choice, u_light) {
                     let cos = ls.dir.dot(n);
                     if cos > 0.0 && ls.pdf > 0.0 && ls.radiance.max_element() > 0.0 {
                         let w = if opts.strategy == LightStrategy::Mis {
@@ -561,7 +575,8 @@ impl Wavefront {
             path.beta *= scene.materials[path.shape].albedo;
             if opts.russian_roulette.is_some_and(|k| bounce >= k as usize) {
                 let q = path.beta.max_element().min(0.95);
-                if misc[s][1] >= q {
+                let u = misc.expect("built for roulette")[s][1];
+                if u >= q {
                     continue;
                 }
                 path.beta /= q;

@@ -222,19 +222,29 @@ pub fn render(
     let camera = scene.camera.rays(opts.width, opts.height);
     let terms_n = opts.max_depth as usize + 1;
     let spp = opts.spp as usize;
+    let width = opts.width as usize;
+    // Each worker keeps its sample tables and path buffers from row to row.
+    let buffers = || {
+        let values = [vec![0.0; spp], vec![0.0; spp], vec![0.0; spp]];
+        let pixel_terms = vec![DVec3::ZERO; terms_n];
+        let wavefront = Wavefront::new(spp, terms_n);
+        (
+            PixelSamples::new(pairs, spp),
+            wavefront,
+            values,
+            pixel_terms,
+        )
+    };
     let rows: Vec<Row> = (0..opts.height)
         .into_par_iter()
-        .map(|y| {
-            let mut samples = PixelSamples::new(pairs, spp);
-            let mut paths = Wavefront::new(spp, terms_n);
-            let mut values = [vec![0.0; spp], vec![0.0; spp], vec![0.0; spp]];
-            let mut pixel_terms = vec![DVec3::ZERO; terms_n];
-            let (mut means, mut errors, mut row_terms) = (Vec::new(), Vec::new(), Vec::new());
+        .map_init(buffers, |(samples, paths, values, pixel_terms), y| {
+            let (mut means, mut errors) = (Vec::with_capacity(width), Vec::with_capacity(width));
+            let mut row_terms = Vec::with_capacity(width * terms_n);
             let mut rays = 0u64;
             for x in 0..opts.width {
                 let pixel = u64::from(y) * u64::from(opts.width) + u64::from(x);
                 samples.reset(pixel);
-                rays += paths.trace(scene, opts, &camera, [x, y], &mut samples);
+                rays += paths.trace(scene, opts, &camera, [x, y], samples);
                 pixel_terms.fill(DVec3::ZERO);
                 for (s, terms) in paths.terms.chunks_exact(terms_n).enumerate() {
                     let l: DVec3 = terms.iter().sum();

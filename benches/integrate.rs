@@ -5,10 +5,9 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
+use mcint::experiment::threads::one_and_all_threads;
 use mcint::sampler::{Sampler, SamplerKind};
 use std::hint::black_box;
-
-mod common;
 
 const N: u64 = 1 << 16;
 
@@ -18,7 +17,7 @@ fn genz(c: &mut Criterion) {
     let sobol = Integrator::new(SamplerKind::Sobol, N).replicates(2);
     let mut group = c.benchmark_group("integrate_genz_gaussian_d8");
     group.throughput(Throughput::Elements(2 * N));
-    for (threads, pool) in common::one_and_all_threads() {
+    for (threads, pool) in one_and_all_threads().expect("thread pools") {
         group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
             b.iter(|| pool.install(|| black_box(sobol.integrate(|x| f.eval(x), &cube).unwrap())))
         });

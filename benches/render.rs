@@ -2,11 +2,10 @@
 //! thread and on all threads (throughput in pixels).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mcint::experiment::threads::one_and_all_threads;
 use mcint::render::{LightStrategy, RenderOptions, Scene, render};
 use mcint::sampler::SamplerKind;
 use std::hint::black_box;
-
-mod common;
 
 fn cornell(c: &mut Criterion) {
     let scene = Scene::builtin("cornell").unwrap();
@@ -24,7 +23,7 @@ fn cornell(c: &mut Criterion) {
     let mut group = c.benchmark_group("render_cornell");
     group.sample_size(10);
     group.throughput(Throughput::Elements(64 * 64));
-    for (threads, pool) in common::one_and_all_threads() {
+    for (threads, pool) in one_and_all_threads().expect("thread pools") {
         group.bench_function(BenchmarkId::new("sobol", format!("{threads}t")), |b| {
             b.iter(|| pool.install(|| black_box(render(&scene, &opts, || {}).unwrap())))
         });

@@ -8,6 +8,7 @@ use mcint::discrepancy::{DiscrepancyKind, discrepancy};
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
+use mcint::experiment::threads::one_and_all_threads;
 use mcint::render::{LightStrategy, RenderOptions, Scene, render};
 use mcint::sampler::{Sampler, SamplerKind, Stratified};
 use rayon::ThreadPool;
@@ -170,25 +171,6 @@ fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult 
         rows.push(row("render-cornell-ray", "sobol", 0, threads, ns));
     }
     Ok(())
-}
-
-/// Pools of one thread and of all threads (the current pool's count; just one pool when that
-/// is 1), each with its thread count.
-fn one_and_all_threads() -> Result<Vec<(usize, ThreadPool)>, rayon::ThreadPoolBuildError> {
-    let all = rayon::current_num_threads();
-    let mut counts = vec![1];
-    if all > 1 {
-        counts.push(all);
-    }
-    counts
-        .into_iter()
-        .map(|threads| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()?;
-            Ok((threads, pool))
-        })
-        .collect()
 }
 
 fn row(workload: &str, sampler: &str, dim: usize, threads: usize, ns_per_unit: f64) -> Row {

@@ -6,4 +6,5 @@ pub mod functions;
 pub mod irradiance;
 pub mod peak;
 pub mod pi;
+pub mod threads;
 pub mod variance;

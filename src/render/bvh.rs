@@ -131,17 +131,7 @@ impl Bvh {
     #[inline]
     pub fn intersect(&self, shapes: &[Shape], ray: &Ray, mut t_max: f64) -> Option<(usize, Hit)> {
         if shapes.len() <= LINEAR {
-            let mut best = self.packed.nearest(ray, t_max);
-            if let Some((_, h)) = best {
-                t_max = h.t;
-            }
-            for &i in &self.rest {
-                if let Some(h) = shapes[i].intersect(ray, t_max) {
-                    t_max = h.t;
-                    best = Some((i, h));
-                }
-            }
-            return best;
+            return self.nearer_rest(shapes, ray, t_max, self.packed.nearest(ray, t_max));
         }
         let inv = ray.dir.recip();
         let mut best = None;
@@ -193,14 +183,36 @@ impl Bvh {
         }
         self.packed.nearest_many(rays, out);
         for (best, (ray, t_max)) in out.iter_mut().zip(rays) {
-            let mut t_max = best.map_or(*t_max, |(_, h)| h.t);
-            for &i in &self.rest {
-                if let Some(h) = shapes[i].intersect(ray, t_max) {
-                    t_max = h.t;
-                    *best = Some((i, h));
-                }
+            *best = self.nearer_rest(shapes, ray, *t_max, *best);
+        }
+    }
+
+    /// The nearest hit of a small scene: `best` among the quads, or a nearer one among the
+    /// other shapes.
+    #[inline]
+    fn nearer_rest(
+        &self,
+        shapes: &[Shape],
+        ray: &Ray,
+        t_max: f64,
+        mut best: Option<(usize, Hit)>,
+    ) -> Option<(usize, Hit)> {
+        let mut t_max = best.map_or(t_max, |(_, h)| h.t);
+        for &i in &self.rest {
+            if let Some(h) = shapes[i].intersect(ray, t_max) {
+                t_max = h.t;
+                best = Some((i, h));
             }
         }
+        best
+    }
+
+    /// Whether one of a small scene's shapes other than quads is hit below `t_max`.
+    #[inline]
+    fn rest_blocks(&self, shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
+        self.rest
+            .iter()
+            .any(|&i| shapes[i].intersect(ray, t_max).is_some())
     }
 
     /// [`occluded`](Self::occluded) for each `(ray, t_max)` of `rays`, into `out` (of the same
@@ -214,11 +226,7 @@ impl Bvh {
         }
         self.packed.any_hit_many(rays, out);
         for (blocked, (ray, t_max)) in out.iter_mut().zip(rays) {
-            *blocked = *blocked
-                || self
-                    .rest
-                    .iter()
-                    .any(|&i| shapes[i].intersect(ray, *t_max).is_some());
+            *blocked = *blocked || self.rest_blocks(shapes, ray, *t_max);
         }
     }
 
@@ -226,11 +234,7 @@ impl Bvh {
     #[inline]
     pub fn occluded(&self, shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
         if shapes.len() <= LINEAR {
-            self.packed.any_hit(ray, t_max)
-                || self
-                    .rest
-                    .iter()
-                    .any(|&i| shapes[i].intersect(ray, t_max).is_some())
+            self.packed.any_hit(ray, t_max) || self.rest_blocks(shapes, ray, t_max)
         } else {
             self.intersect(shapes, ray, t_max).is_some()
         }

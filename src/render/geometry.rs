@@ -133,20 +133,20 @@ impl QuadFrame {
         self.unit_n
     }
 
-    /// The hit with `EPSILON < t < t_max`, if any.
+    /// The hit with `EPSILON < t < t_max`, if any: the test of [`QuadPacks`] for one ray.
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        let t = (self.corner - ray.origin).dot(self.n) / ray.dir.dot(self.n);
-        // A parallel ray gives ±∞ or NaN, which fail the comparison.
-        if !(t > EPSILON && t < t_max) {
-            return None;
-        }
-        let q = ray.origin + t * ray.dir - self.corner;
-        let (a, b) = (q.dot(self.w1), q.dot(self.w2));
-        ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some(Hit {
+        let t = quad_distance(&self.row(), ray.origin.to_array(), ray.dir.to_array());
+        (t < t_max).then_some(Hit {
             t,
             normal: self.unit_n,
         })
+    }
+
+    /// `[corner, n, w1, w2]` as arrays.
+    #[inline(always)]
+    fn row(&self) -> QuadRow {
+        [self.corner, self.n, self.w1, self.w2].map(|v| v.to_array())
     }
 }
 
@@ -314,9 +314,7 @@ impl QuadPacks {
         }
         for (i, q) in quads {
             if AxisQuad::new(q).is_none() {
-                packs
-                    .general
-                    .push([q.corner, q.n, q.w1, q.w2].map(|v| v.to_array()));
+                packs.general.push(q.row());
                 packs.quads.push((*i, q.unit_n));
             }
         }

@@ -182,9 +182,10 @@ impl PixelSamples {
         }
     }
 
-    /// Pair `k`'s design, one `[f64; 2]` per sample, if built for the current pixel.
-    fn design(&self, k: usize) -> Option<&[[f64; 2]]> {
-        self.filled[k].then(|| &self.table[k * self.spp..(k + 1) * self.spp])
+    /// Pair `k`'s design, one `[f64; 2]` per sample; [`build`](Self::build) it first.
+    fn design(&self, k: usize) -> &[[f64; 2]] {
+        debug_assert!(self.filled[k], "pair {k} is not built for this pixel");
+        &self.table[k * self.spp..(k + 1) * self.spp]
     }
 }
 
@@ -456,7 +457,7 @@ impl Wavefront {
         let spp = self.paths.len();
         self.terms.fill(DVec3::ZERO);
         samples.build(opts, [0]);
-        let film = samples.design(0).expect("built");
+        let film = samples.design(0);
         for (path, film) in self.paths.iter_mut().zip(film) {
             path.ray = camera.ray(f64::from(x) + film[0], f64::from(y) + film[1]);
         }
@@ -523,13 +524,9 @@ impl Wavefront {
         // The third pair (light choice, roulette) is read only with several lights or with
         // roulette; unread designs are not built.
         let misc_read = light_count(scene) > 1 || opts.russian_roulette.is_some();
-        samples.build(opts, [base, base + 1]);
-        if misc_read {
-            samples.build(opts, [base + 2]);
-        }
+        samples.build(opts, base..base + 2 + usize::from(misc_read));
         let (bsdf, light) = (samples.design(base), samples.design(base + 1));
-        let (bsdf, light) = (bsdf.expect("built"), light.expect("built"));
-        let misc = samples.design(base + 2);
+        let misc = misc_read.then(|| samples.design(base + 2));
         // Two passes over the paths, each short enough for several iterations to be in flight.
         for &s in &self.active {
             let path = &mut self.paths[s];

@@ -38,6 +38,7 @@ pub mod light;
 pub mod plot;
 pub mod render;
 pub mod sampler;
+pub mod stream;
 pub mod warp;
 
 // The README's examples are compiled and run as doctests.

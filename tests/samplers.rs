@@ -276,6 +276,38 @@ fn the_same_seed_gives_the_same_points_and_another_seed_other_points() {
     }
 }
 
+/// Value stability (as rand's `tests/value_stability.rs`): a seed means the same points in every
+/// release and on every platform. Point 5 of each 16-point 2-D design of seed 2026, bit for bit;
+/// every sampler derives its randomness from the crate's own hashes, none from a generator whose
+/// algorithm a dependency may change (Halton's digit permutations came from `StdRng` before).
+#[test]
+fn a_seed_means_the_same_points_in_every_release() {
+    let pinned: [(SamplerKind, [u64; 2]); 5] = [
+        (
+            SamplerKind::Uniform,
+            [4602905844235796472, 4605607873507780604],
+        ),
+        (
+            SamplerKind::Stratified,
+            [4600681904429281764, 4599774061183173571],
+        ),
+        (SamplerKind::Lhs, [4606722741595153486, 4607058453007468766]),
+        (
+            SamplerKind::Sobol,
+            [4591976468602421248, 4606627434085744640],
+        ),
+        (
+            SamplerKind::Halton,
+            [4581562301977733016, 4602477885638433850],
+        ),
+    ];
+    for (kind, bits) in pinned {
+        let mut p = [0.0; 2];
+        kind.build(2, 16, 2026).unwrap().point(5, &mut p);
+        assert_eq!(p.map(f64::to_bits), bits, "{kind}: {p:?}");
+    }
+}
+
 #[test]
 fn sobol_supports_21201_dimensions() {
     let s = Sobol::new(21201, 4, 1, true).unwrap();

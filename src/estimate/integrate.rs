@@ -20,8 +20,8 @@
 
 use super::mean_var::{Estimate, MeanVar};
 use super::proposal::Proposal;
-use crate::sampler::hash::stream_key;
 use crate::sampler::{AnySampler, ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, Scramble};
+use crate::stream::StreamKey;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -335,7 +335,7 @@ impl Integrator {
 
     /// The seed of replicate `r`: independent streams for distinct `(seed, r)`.
     pub fn replicate_seed(&self, r: u32) -> u64 {
-        stream_key(self.seed, 1 << 32 | u64::from(r))
+        StreamKey::new(self.seed).replicate(r).get()
     }
 
     /// The sampler of replicate `r` in `dim` dimensions.

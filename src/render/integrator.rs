@@ -19,8 +19,9 @@ use super::geometry::{EPSILON, Hit, Ray};
 use super::image::Image;
 use super::scene::Scene;
 use crate::estimate::{Heuristic, MeanVar};
-use crate::sampler::hash::{permutation, stream_key};
+use crate::sampler::hash::permutation;
 use crate::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
+use crate::stream::StreamKey;
 use crate::warp::{
     Frame, cosine_power_pdf, square_to_cosine_hemisphere, square_to_cosine_power,
     square_to_uniform_sphere,
@@ -153,7 +154,9 @@ impl PixelSamples {
     fn fill(&mut self, opts: &RenderOptions, k: usize) {
         let (spp, pairs) = (self.spp, self.filled.len());
         let scramble = opts.scramble.or(opts.sampler.default_scramble());
-        let key = stream_key(opts.seed, self.pixel * pairs as u64 + k as u64);
+        let key = StreamKey::new(opts.seed)
+            .child(self.pixel * pairs as u64 + k as u64)
+            .get();
         let design = opts
             .sampler
             .build_scrambled(2, spp as u64, key, scramble)

@@ -1,9 +1,8 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
-use super::hash::{splitmix, stream_key, unit_f64};
+use super::hash::{splitmix, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
-use rand::SeedableRng;
-use rand::seq::SliceRandom;
+use crate::stream::StreamKey;
 
 /// The Halton sequence (Halton 1960): coordinate `j` of point `i` is the radical inverse of `i`
 /// in the `j`-th prime `bⱼ`,
@@ -113,24 +112,13 @@ impl Halton {
                 radix
             })
             .collect();
-        let perms = scramble.then(|| {
-            let mut rng = rand::rngs::StdRng::seed_from_u64(stream_key(seed, 5));
-            let mut perms = Vec::with_capacity(offset);
-            for r in &radices {
-                for _ in 0..r.digits {
-                    let start = perms.len();
-                    perms.extend(0..r.base as u16);
-                    perms[start..].shuffle(&mut rng);
-                }
-            }
-            perms
-        });
+        let perms = scramble.then(|| digit_permutations(&radices, StreamKey::new(seed).child(5)));
         Ok(Halton {
             dim,
             n,
             radices,
             perms,
-            tail_key: stream_key(seed, 6),
+            tail_key: StreamKey::new(seed).child(6).get(),
         })
     }
 
@@ -188,6 +176,31 @@ impl Halton {
             }
         }
     }
+}
+
+/// The digit permutations `σⱼ,ₖ` of every dimension `j` and digit position `k`, laid out as
+/// [`Halton::perms`]: each a Fisher–Yates shuffle of `0..bⱼ` driven by the counter-based
+/// SplitMix64 stream of `key`, so that a seed means the same permutations on every platform and
+/// in every release (no generator whose algorithm may change). The index of each swap is
+/// `⌊x·(i + 1)/2^64⌋` of a 64-bit hash `x` (Lemire 2019), uniform up to a bias below `2^-51`.
+fn digit_permutations(radices: &[Radix], key: StreamKey) -> Vec<u16> {
+    let key = key.get();
+    let mut perms = Vec::with_capacity(radices.iter().map(|r| r.digits * r.base as usize).sum());
+    let mut counter = 0u64;
+    for r in radices {
+        for _ in 0..r.digits {
+            let start = perms.len();
+            perms.extend(0..r.base as u16);
+            let perm = &mut perms[start..];
+            for i in (1..perm.len()).rev() {
+                let x = splitmix(key, counter);
+                counter += 1;
+                let j = ((u128::from(x) * (i as u128 + 1)) >> 64) as usize;
+                perm.swap(i, j);
+            }
+        }
+    }
+    perms
 }
 
 /// The first `count` primes, by trial division (the 1000th prime is 7919).

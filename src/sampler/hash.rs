@@ -40,13 +40,6 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// A key for stream `stream` of seed `seed`: distinct streams of one seed, and the same stream of
-/// distinct seeds, get unrelated keys.
-#[inline]
-pub(crate) fn stream_key(seed: u64, stream: u64) -> u64 {
-    mix64(mix64(seed ^ 0x6a09_e667_f3bc_c909).wrapping_add(stream.wrapping_mul(GOLDEN_GAMMA)))
-}
-
 /// Element `i` of a pseudo-random permutation of `0..len`, chosen by `key` (Kensler 2013,
 /// "Correlated Multi-Jittered Sampling", Listing 3).
 ///

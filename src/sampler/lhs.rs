@@ -1,9 +1,8 @@
 //! Latin hypercube sampling.
 
-use super::hash::{
-    GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, stream_key, unit_f64,
-};
+use super::hash::{GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use crate::stream::StreamKey;
 
 /// `n` points such that in every dimension each interval `[k/n, (k+1)/n)` holds exactly one.
 ///
@@ -49,12 +48,12 @@ impl LatinHypercube {
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64) -> Result<Self, SamplerError> {
         check_common(SamplerKind::Lhs, dim, n, Self::MAX_SAMPLES)?;
-        let perm_key = stream_key(seed, 3);
+        let perm_key = StreamKey::new(seed).child(3).get();
         Ok(LatinHypercube {
             dim,
             n,
             n_f64: n as f64,
-            jitter_key: stream_key(seed, 2),
+            jitter_key: StreamKey::new(seed).child(2).get(),
             keys: (0..dim)
                 .map(|j| splitmix(perm_key, j as u64) as u32)
                 .collect(),

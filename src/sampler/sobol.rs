@@ -1,7 +1,8 @@
 //! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
 
-use super::hash::{owen_scramble_reversed, splitmix, stream_key};
+use super::hash::{owen_scramble_reversed, splitmix};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
+use crate::stream::StreamKey;
 use std::borrow::Cow;
 use std::sync::OnceLock;
 
@@ -71,7 +72,7 @@ impl Sobol {
             dim,
             n,
             directions: directions(dim),
-            key: scramble.then(|| stream_key(seed, 4)),
+            key: scramble.then(|| StreamKey::new(seed).child(4).get()),
         })
     }
 

@@ -1,7 +1,8 @@
 //! Jittered (stratified) sampling on a regular grid.
 
-use super::hash::{splitmix, stream_key, unit_f64};
+use super::hash::{splitmix, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use crate::stream::StreamKey;
 
 /// One uniformly jittered point in each cell of an `m × … × m` grid: `n = m^d` points.
 ///
@@ -56,7 +57,7 @@ impl Stratified {
             dim,
             n,
             m,
-            key: stream_key(seed, 1),
+            key: StreamKey::new(seed).child(1).get(),
         })
     }
 

@@ -1,7 +1,8 @@
 //! Independent uniform points.
 
-use super::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, stream_key, unit_f64};
+use super::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, unit_f64};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
+use crate::stream::StreamKey;
 
 /// `n` independent, uniformly distributed points in `[0, 1)^d`.
 ///
@@ -42,7 +43,7 @@ impl Uniform {
         Ok(Uniform {
             dim,
             n,
-            key: stream_key(seed, 0),
+            key: StreamKey::new(seed).child(0).get(),
         })
     }
 

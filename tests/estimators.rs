@@ -2,7 +2,7 @@
 //! reduction, and bad input.
 
 use mcint::estimate::{
-    BoxDomain, Family, Heuristic, IntegrateError, Integrator, MeanVar, Mis, NonFinitePolicy,
+    BoxDomain, Heuristic, IntegrateError, Integrator, Marginal, MeanVar, Mis, NonFinitePolicy,
     ProductProposal, Proposal, ProposalError, Unit,
 };
 use mcint::experiment::functions::{Family as Genz, TestFunction};
@@ -336,7 +336,7 @@ fn bad_input_is_an_error() {
     // A proposal that misses part of the support.
     let narrow = ProductProposal::new(
         &[(
-            Family::Beta {
+            Marginal::Beta {
                 alpha: 2.0,
                 beta: 2.0,
             },
@@ -364,7 +364,7 @@ fn bad_input_is_an_error() {
     ));
     assert!(
         ProductProposal::new(&[(
-            Family::Normal {
+            Marginal::Normal {
                 mean: 0.0,
                 std_dev: -1.0
             },

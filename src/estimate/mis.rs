@@ -18,7 +18,7 @@
 //! Both forms are [`PointEstimator`]s, so they run with every sampler and get the same honest
 //! error bars as any other integrand.
 
-use super::integrate::{BadSample, PointEstimator};
+use super::point_estimator::{BadSample, PointEstimator};
 use super::proposal::{Proposal, ProposalError};
 
 /// How MIS weights are computed from the (scaled) densities.

@@ -1,23 +1,36 @@
 //! Statistics of Monte Carlo estimates and the integrators that produce them.
 //!
 //! * [`MeanVar`] — Welford's running mean and variance with Chan's merge, serializable;
-//! * [`Estimate`] — a mean with its standard error and a Student-t or normal interval;
-//! * [`Integrator`] — integration with any sampler, iid or replicated, in parallel;
+//! * [`Estimate`] — a mean with its standard error and a Student-t interval;
+//! * [`Integral`] — an estimate with the independent units behind its error bar, mergeable;
+//! * [`Integrator`] — integration with any sampler, iid or replicated, in parallel, of any
+//!   [`PointEstimator`];
 //! * [`Proposal`] — importance-sampling maps with densities: [`BoxDomain`],
-//!   [`ProductProposal`] of truncated statrs families;
+//!   [`ProductProposal`] of truncated statrs [`Marginal`]s;
 //! * [`Mis`] — multiple importance sampling with the balance or power heuristic;
-//! * control variates ([`Integrator::integrate_control_variate`]) and antithetic pairs
-//!   ([`Integrator::integrate_antithetic`]).
+//! * control variates ([`Integrator::integrate_control_variate`], [`ControlVariate`]) and
+//!   antithetic pairs ([`Antithetic`]).
 
-mod integrate;
+mod antithetic;
+mod control_variate;
+mod error;
+mod integral;
+mod integrator;
+mod interval;
 mod mean_var;
 mod mis;
+mod point_estimator;
+mod product;
 mod proposal;
 
-pub use integrate::{
-    Antithetic, BadSample, CHUNK, ControlVariate, DEFAULT_REPLICATES, FnIntegrand, Integral,
-    IntegrateError, Integrator, NonFinitePolicy, PointEstimator, Unit, evaluate_design,
-};
-pub use mean_var::{Estimate, MeanVar};
+pub use antithetic::Antithetic;
+pub use control_variate::ControlVariate;
+pub use error::IntegrateError;
+pub use integral::{Integral, Unit};
+pub use integrator::{DEFAULT_REPLICATES, Integrator, NonFinitePolicy, evaluate_design};
+pub use interval::Estimate;
+pub use mean_var::MeanVar;
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};
-pub use proposal::{BoxDomain, Family, ProductProposal, Proposal, ProposalError};
+pub use point_estimator::{BadSample, FnIntegrand, PointEstimator};
+pub use product::{Marginal, ProductProposal};
+pub use proposal::{BoxDomain, Proposal, ProposalError};

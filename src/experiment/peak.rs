@@ -10,7 +10,7 @@
 //! A truncated-normal proposal per dimension (inverse CDF, so it composes with Sobol) is nearly
 //! proportional to `f` and reaches a relative error below 1e-3 on the same budget.
 
-use crate::estimate::{Family, ProductProposal, ProposalError};
+use crate::estimate::{Marginal, ProductProposal, ProposalError};
 use statrs::function::erf::erf;
 
 /// The peak's standard deviation per dimension, `1/√200`.
@@ -36,7 +36,7 @@ pub fn gaussian_peak_exact(dim: usize) -> f64 {
 /// # Errors
 /// `widen ≤ 0` or `dim = 0`.
 pub fn gaussian_peak_proposal(dim: usize, widen: f64) -> Result<ProductProposal, ProposalError> {
-    let normal = Family::Normal {
+    let normal = Marginal::Normal {
         mean: 0.5,
         std_dev: widen * PEAK_STD_DEV,
     };

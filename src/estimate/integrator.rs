@@ -1,9 +1,5 @@
-//! Integration over the unit cube with any sampler, in parallel, with honest error bars.
-//!
-//! Everything reduces to estimating `E_u[g(u)]` for a *point estimator* `g: [0,1)^m → R^k`
-//! (plain MC on a box: `g(u) = vol · f(lo + (hi − lo) ⊙ u)`; importance sampling:
-//! `g(u) = f(T(u))/p(T(u))`; antithetic, MIS and control variates are further maps of the same
-//! kind). The integrator evaluates `g` at the points of a design and reports:
+//! The integrator: any [`PointEstimator`] over the points of any sampler, in parallel, with
+//! honest error bars. It evaluates `g` at the points of a design and reports:
 //!
 //! * **iid uniform points, one replicate** — the CLT interval from the within-sample variance,
 //!   `F̂ ± t · s/√n` with `n − 1` degrees of freedom;
@@ -14,70 +10,28 @@
 //!   not an option;
 //! * **unscrambled sequences** — a deterministic estimate with no error bar (`std_error` NaN).
 //!
-//! Work is cut into fixed chunks of [`CHUNK`] points; each chunk is a pure function of
+//! Work is cut into fixed chunks of `CHUNK` points; each chunk is a pure function of
 //! `(seed, replicate, chunk)` and the partial results merge in a fixed order, so results are
 //! bit-identical for any number of threads.
 
-use super::mean_var::{Estimate, MeanVar};
+use super::antithetic::Antithetic;
+use super::control_variate::ControlVariate;
+use super::error::IntegrateError;
+use super::integral::{Integral, Unit};
+use super::mean_var::MeanVar;
+use super::point_estimator::{BadSample, PointEstimator, Weighted};
 use super::proposal::Proposal;
-use crate::sampler::{AnySampler, ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, Scramble};
+use crate::sampler::{AnySampler, Sampler, SamplerError, SamplerKind, Scramble};
 use crate::stream::StreamKey;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Points per parallel task.
-pub const CHUNK: u64 = 4096;
+const CHUNK: u64 = 4096;
 /// Points per sampler fill inside a task.
 const BLOCK: usize = 256;
 /// Replicates of a randomized design when none are asked for.
 pub const DEFAULT_REPLICATES: u32 = 16;
-
-/// A problem with one sample point: the value was NaN or infinite, or the density was zero
-/// where the integrand is not.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum BadSample {
-    /// The integrand (or the weighted value) is NaN or ±∞.
-    NonFinite(f64),
-    /// The proposal density is 0 at a point where `f ≠ 0`: the estimator would divide by zero.
-    ZeroPdf {
-        /// The integrand's value there.
-        f: f64,
-    },
-}
-
-/// A map from uniform points to `k` values whose expectation is the integral (see the module
-/// docs). Implemented by the integrator's adapters; implement it for estimators of your own.
-pub trait PointEstimator: Sync {
-    /// The uniform coordinates one evaluation consumes.
-    fn dim(&self) -> usize;
-    /// The number of outputs `k`.
-    fn outputs(&self) -> usize;
-    /// Scratch space (doubles) `eval` may use, allocated once per task.
-    fn scratch_len(&self) -> usize;
-    /// Writes `g(u)` into `out`. On failure, the first `dim` doubles of the point that caused
-    /// it should be left at the start of `scratch`, for the error message.
-    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample>;
-}
-
-impl<E: PointEstimator + ?Sized> PointEstimator for &E {
-    fn dim(&self) -> usize {
-        (**self).dim()
-    }
-
-    fn outputs(&self) -> usize {
-        (**self).outputs()
-    }
-
-    fn scratch_len(&self) -> usize {
-        (**self).scratch_len()
-    }
-
-    #[inline]
-    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
-        (**self).eval(u, scratch, out)
-    }
-}
 
 /// What to do with NaN or infinite integrand values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -87,171 +41,6 @@ pub enum NonFinitePolicy {
     Error,
     /// Leave such samples out of the average and report how many there were.
     Count,
-}
-
-/// Why an integration could not run.
-#[derive(Clone, Debug, PartialEq)]
-#[non_exhaustive]
-pub enum IntegrateError {
-    /// The sampler could not be built.
-    Sampler(SamplerError),
-    /// A domain or proposal is invalid.
-    Proposal(super::ProposalError),
-    /// The integrand returned a non-finite value.
-    NonFinite {
-        /// Where.
-        point: Vec<f64>,
-        /// What.
-        value: f64,
-    },
-    /// The proposal density was zero where the integrand is not.
-    ZeroPdf {
-        /// Where.
-        point: Vec<f64>,
-        /// The integrand's value there.
-        f: f64,
-    },
-    /// The replicate count does not suit the design.
-    Replicates {
-        /// The count asked for.
-        replicates: u32,
-        /// What is needed instead.
-        reason: &'static str,
-    },
-    /// An iid estimate from one replicate needs at least two samples.
-    TooFewSamples,
-    /// Every sample was non-finite and was left out.
-    NoFiniteSamples,
-}
-
-impl fmt::Display for IntegrateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            IntegrateError::Sampler(e) => e.fmt(f),
-            IntegrateError::Proposal(e) => e.fmt(f),
-            IntegrateError::NonFinite { point, value } => write!(
-                f,
-                "the integrand is {value} at x = {point:?}; it must be finite everywhere (or count non-finite values explicitly)"
-            ),
-            IntegrateError::ZeroPdf { point, f: v } => write!(
-                f,
-                "the proposal density is 0 at x = {point:?} where the integrand is {v}; the proposal must cover the integrand's support"
-            ),
-            IntegrateError::Replicates { replicates, reason } => {
-                write!(f, "{replicates} replicates: {reason}")
-            }
-            IntegrateError::TooFewSamples => {
-                f.write_str("an error estimate from one replicate needs at least 2 samples")
-            }
-            IntegrateError::NoFiniteSamples => {
-                f.write_str("every sample was non-finite: there is nothing to average")
-            }
-        }
-    }
-}
-
-impl std::error::Error for IntegrateError {}
-
-impl From<SamplerError> for IntegrateError {
-    fn from(e: SamplerError) -> Self {
-        IntegrateError::Sampler(e)
-    }
-}
-
-impl From<super::ProposalError> for IntegrateError {
-    fn from(e: super::ProposalError) -> Self {
-        IntegrateError::Proposal(e)
-    }
-}
-
-/// What one unit of [`Integral::units`] is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Unit {
-    /// Individual samples of one iid design.
-    Samples,
-    /// Means of independent randomized replicates.
-    Replicates,
-    /// A single deterministic design: no error estimate.
-    Deterministic,
-}
-
-/// One output's integral estimate.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Integral {
-    /// The estimate with its standard error (NaN for deterministic designs), degrees of freedom
-    /// and total sample count.
-    pub estimate: Estimate,
-    /// The independent units behind the error estimate: samples or replicate means. Merging the
-    /// units of independent runs (see [`Integral::merge`]) combines them.
-    pub units: MeanVar,
-    /// What the units are.
-    pub unit: Unit,
-    /// Points per replicate.
-    pub samples: u64,
-    /// Independent replicates.
-    pub replicates: u32,
-    /// Samples left out as non-finite (with [`NonFinitePolicy::Count`]).
-    pub nonfinite: u64,
-}
-
-impl Integral {
-    /// The estimate from independent units: for [`Unit::Samples`] and [`Unit::Replicates`] the
-    /// units' mean with its standard error and `units − 1` degrees of freedom; for
-    /// [`Unit::Deterministic`] the mean alone (standard error NaN). `samples` is the number of
-    /// points per replicate.
-    pub fn from_units(
-        units: MeanVar,
-        unit: Unit,
-        samples: u64,
-        replicates: u32,
-        nonfinite: u64,
-    ) -> Self {
-        let count = samples * u64::from(replicates) - nonfinite;
-        let estimate = match (unit, units.estimate()) {
-            (Unit::Deterministic, _) | (_, None) => Estimate {
-                mean: units.mean().unwrap_or(f64::NAN),
-                std_error: f64::NAN,
-                count,
-                dof: 0,
-            },
-            (_, Some(e)) => Estimate { count, ..e },
-        };
-        Integral {
-            estimate,
-            units,
-            unit,
-            samples,
-            replicates,
-            nonfinite,
-        }
-    }
-
-    /// Combines two independent estimates of the same integral (e.g. runs with different seeds
-    /// on different machines): their units are merged with Chan's update.
-    ///
-    /// Returns `None` if the two are not of the same kind (unit, and points per replicate for
-    /// replicated designs).
-    pub fn merge(&self, other: &Integral) -> Option<Integral> {
-        if self.unit != other.unit
-            || self.unit == Unit::Deterministic
-            || (self.unit == Unit::Replicates && self.samples != other.samples)
-        {
-            return None;
-        }
-        let units = self.units.merged(other.units);
-        let (samples, replicates) = match self.unit {
-            Unit::Samples => (self.samples + other.samples, 1),
-            _ => (self.samples, self.replicates + other.replicates),
-        };
-        Some(Integral::from_units(
-            units,
-            self.unit,
-            samples,
-            replicates,
-            self.nonfinite + other.nonfinite,
-        ))
-    }
 }
 
 /// The design, budget and error policy of an integration.
@@ -594,55 +383,6 @@ pub fn evaluate_design(
     Ok((acc, parts.iter().map(|(_, b)| b).sum()))
 }
 
-/// A scalar integrand over the unit cube `[0, 1)^dim` as a [`PointEstimator`]: `g(u) = f(u)`.
-///
-/// # Example
-/// ```
-/// use mcint::estimate::{FnIntegrand, Integrator};
-/// use mcint::sampler::SamplerKind;
-///
-/// let f = FnIntegrand::new(3, |x: &[f64]| x.iter().sum::<f64>());
-/// let r = Integrator::new(SamplerKind::Halton, 4096).run(&f).unwrap();
-/// assert!((r[0].estimate.mean - 1.5).abs() < 1e-3);
-/// ```
-#[derive(Clone, Copy, Debug)]
-pub struct FnIntegrand<F> {
-    dim: usize,
-    f: F,
-}
-
-impl<F: Fn(&[f64]) -> f64 + Sync> FnIntegrand<F> {
-    /// `f` on `[0, 1)^dim`.
-    pub fn new(dim: usize, f: F) -> Self {
-        FnIntegrand { dim, f }
-    }
-}
-
-impl<F: Fn(&[f64]) -> f64 + Sync> PointEstimator for FnIntegrand<F> {
-    fn dim(&self) -> usize {
-        self.dim
-    }
-
-    fn outputs(&self) -> usize {
-        1
-    }
-
-    fn scratch_len(&self) -> usize {
-        self.dim
-    }
-
-    #[inline]
-    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
-        let v = (self.f)(u);
-        if !v.is_finite() {
-            scratch.copy_from_slice(u);
-            return Err(BadSample::NonFinite(v));
-        }
-        out[0] = v;
-        Ok(())
-    }
-}
-
 /// Evaluates points `start..end` of `sampler`: per-output accumulators and the non-finite count.
 ///
 /// Values are gathered per block of [`BLOCK`] points (output-major), summarized exactly by two
@@ -697,158 +437,4 @@ fn run_chunk(
         i += m as u64;
     }
     Ok((acc, bad))
-}
-
-/// `g(u) = f(T(u)) / p(T(u))` for a proposal `T` with density `p`.
-struct Weighted<'a, F, P: ?Sized> {
-    f: F,
-    outputs: usize,
-    proposal: &'a P,
-}
-
-impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for Weighted<'_, F, P> {
-    fn dim(&self) -> usize {
-        self.proposal.dim_in()
-    }
-
-    fn outputs(&self) -> usize {
-        self.outputs
-    }
-
-    fn scratch_len(&self) -> usize {
-        self.proposal.dim()
-    }
-
-    #[inline]
-    fn eval(&self, u: &[f64], x: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
-        if self.proposal.is_unit_cube() {
-            // g = f on the unit cube itself; x is written only for the error to name the point.
-            (self.f)(u, out);
-            return match out.iter().find(|v| !v.is_finite()) {
-                Some(&v) => {
-                    x.copy_from_slice(u);
-                    Err(BadSample::NonFinite(v))
-                }
-                None => Ok(()),
-            };
-        }
-        let pdf = self.proposal.sample(u, x);
-        (self.f)(x, out);
-        for v in out.iter_mut() {
-            if !v.is_finite() {
-                return Err(BadSample::NonFinite(*v));
-            }
-            if pdf > 0.0 {
-                *v /= pdf;
-            } else if *v != 0.0 {
-                return Err(BadSample::ZeroPdf { f: *v });
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Antithetic pairs: `g(u) = (h(u) + h(1 − u))/2` for any point estimator `h`.
-///
-/// `Var g = (Var h + Cov(h(u), h(1 − u)))/2`: below `Var h / 2` — the variance of two
-/// independent samples — whenever the pair is negatively correlated, as for `h` monotone in every
-/// coordinate. Each point costs two evaluations of `h`.
-#[derive(Clone, Copy, Debug)]
-pub struct Antithetic<E>(pub E);
-
-impl<E: PointEstimator> PointEstimator for Antithetic<E> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-
-    fn outputs(&self) -> usize {
-        self.0.outputs()
-    }
-
-    fn scratch_len(&self) -> usize {
-        // The inner scratch, the mirrored point, and the mirrored outputs.
-        self.0.scratch_len() + self.0.dim() + self.0.outputs()
-    }
-
-    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
-        let (inner, rest) = scratch.split_at_mut(self.0.scratch_len());
-        let (mirror, mirror_out) = rest.split_at_mut(self.0.dim());
-        self.0.eval(u, inner, out)?;
-        for (m, &u) in mirror.iter_mut().zip(u) {
-            *m = (1.0 - u).min(ONE_MINUS_EPSILON);
-        }
-        self.0.eval(mirror, inner, mirror_out)?;
-        for (o, &m) in out.iter_mut().zip(&*mirror_out) {
-            *o = 0.5 * (*o + m);
-        }
-        Ok(())
-    }
-}
-
-/// The result of [`Integrator::integrate_control_variate`].
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct ControlVariate {
-    /// The controlled estimate `F̂ − β (Ĝ − G)`.
-    pub estimate: Estimate,
-    /// The plain estimate `F̂` from the same points.
-    pub plain: Estimate,
-    /// The fitted coefficient β.
-    pub beta: f64,
-    /// `Var F̂ / Var F̂_cv = 1/(1 − ρ̂²)`, the factor by which the control cut the variance.
-    pub variance_reduction: f64,
-}
-
-impl ControlVariate {
-    fn fit(
-        f: &Integral,
-        g: &Integral,
-        sum: &Integral,
-        g_integral: f64,
-    ) -> Result<Self, IntegrateError> {
-        let mut cv = ControlVariate::from_units(&f.units, &g.units, &sum.units, g_integral)?;
-        cv.estimate.count = f.estimate.count;
-        cv.plain = f.estimate;
-        Ok(cv)
-    }
-
-    /// The controlled estimate from the units (samples or replicate means) of `f`, `g` and
-    /// `f + g`, and the known integral `g_integral` of `g`.
-    ///
-    /// # Errors
-    /// [`IntegrateError::TooFewSamples`] with fewer than 3 units or a constant `g`.
-    pub fn from_units(
-        f: &MeanVar,
-        g: &MeanVar,
-        sum: &MeanVar,
-        g_integral: f64,
-    ) -> Result<Self, IntegrateError> {
-        let n = f.count();
-        let (Some(vf), Some(vg), Some(vs), Some(plain), Some(g_mean)) = (
-            f.variance(),
-            g.variance(),
-            sum.variance(),
-            f.estimate(),
-            g.mean(),
-        ) else {
-            return Err(IntegrateError::TooFewSamples);
-        };
-        if n < 3 || vg.is_nan() || vg <= 0.0 {
-            return Err(IntegrateError::TooFewSamples);
-        }
-        let cov = 0.5 * (vs - vf - vg);
-        let beta = cov / vg;
-        let residual = (vf - beta * cov).max(0.0);
-        Ok(ControlVariate {
-            estimate: Estimate {
-                mean: plain.mean - beta * (g_mean - g_integral),
-                // Residual variance of the regression, n − 2 degrees of freedom.
-                std_error: (residual * (n - 1) as f64 / (n - 2) as f64 / n as f64).sqrt(),
-                count: n,
-                dof: n - 2,
-            },
-            plain,
-            beta,
-            variance_reduction: vf / residual,
-        })
-    }
 }

@@ -1,0 +1,153 @@
+//! The map whose expectation is the integral: [`PointEstimator`], and the adapters that turn
+//! integrands into one.
+//!
+//! Everything the integrator estimates is `E_u[g(u)]` for a *point estimator*
+//! `g: [0,1)^m → R^k` of uniform points: plain Monte Carlo on a box is
+//! `g(u) = vol · f(lo + (hi − lo) ⊙ u)`, importance sampling `g(u) = f(T(u))/p(T(u))`, and
+//! antithetic pairs, MIS and control variates are further maps of the same kind.
+
+use super::proposal::Proposal;
+
+/// A problem with one sample point: the value was NaN or infinite, or the density was zero
+/// where the integrand is not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BadSample {
+    /// The integrand (or the weighted value) is NaN or ±∞.
+    NonFinite(f64),
+    /// The proposal density is 0 at a point where `f ≠ 0`: the estimator would divide by zero.
+    ZeroPdf {
+        /// The integrand's value there.
+        f: f64,
+    },
+}
+
+/// A map from uniform points to `k` values whose expectation is the integral (see the module
+/// docs). Implemented by the integrator's adapters; implement it for estimators of your own.
+pub trait PointEstimator: Sync {
+    /// The uniform coordinates one evaluation consumes.
+    fn dim(&self) -> usize;
+    /// The number of outputs `k`.
+    fn outputs(&self) -> usize;
+    /// Scratch space (doubles) `eval` may use, allocated once per task.
+    fn scratch_len(&self) -> usize;
+    /// Writes `g(u)` into `out`. On failure, the first `dim` doubles of the point that caused
+    /// it should be left at the start of `scratch`, for the error message.
+    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample>;
+}
+
+impl<E: PointEstimator + ?Sized> PointEstimator for &E {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+
+    fn outputs(&self) -> usize {
+        (**self).outputs()
+    }
+
+    fn scratch_len(&self) -> usize {
+        (**self).scratch_len()
+    }
+
+    #[inline]
+    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        (**self).eval(u, scratch, out)
+    }
+}
+
+/// A scalar integrand over the unit cube `[0, 1)^dim` as a [`PointEstimator`]: `g(u) = f(u)`.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{FnIntegrand, Integrator};
+/// use mcint::sampler::SamplerKind;
+///
+/// let f = FnIntegrand::new(3, |x: &[f64]| x.iter().sum::<f64>());
+/// let r = Integrator::new(SamplerKind::Halton, 4096).run(&f).unwrap();
+/// assert!((r[0].estimate.mean - 1.5).abs() < 1e-3);
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct FnIntegrand<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: Fn(&[f64]) -> f64 + Sync> FnIntegrand<F> {
+    /// `f` on `[0, 1)^dim`.
+    pub fn new(dim: usize, f: F) -> Self {
+        FnIntegrand { dim, f }
+    }
+}
+
+impl<F: Fn(&[f64]) -> f64 + Sync> PointEstimator for FnIntegrand<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn outputs(&self) -> usize {
+        1
+    }
+
+    fn scratch_len(&self) -> usize {
+        self.dim
+    }
+
+    #[inline]
+    fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        let v = (self.f)(u);
+        if !v.is_finite() {
+            scratch.copy_from_slice(u);
+            return Err(BadSample::NonFinite(v));
+        }
+        out[0] = v;
+        Ok(())
+    }
+}
+
+/// `g(u) = f(T(u)) / p(T(u))` for a proposal `T` with density `p`.
+pub(crate) struct Weighted<'a, F, P: ?Sized> {
+    pub(crate) f: F,
+    pub(crate) outputs: usize,
+    pub(crate) proposal: &'a P,
+}
+
+impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for Weighted<'_, F, P> {
+    fn dim(&self) -> usize {
+        self.proposal.dim_in()
+    }
+
+    fn outputs(&self) -> usize {
+        self.outputs
+    }
+
+    fn scratch_len(&self) -> usize {
+        self.proposal.dim()
+    }
+
+    #[inline]
+    fn eval(&self, u: &[f64], x: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+        if self.proposal.is_unit_cube() {
+            // g = f on the unit cube itself; x is written only for the error to name the point.
+            (self.f)(u, out);
+            return match out.iter().find(|v| !v.is_finite()) {
+                Some(&v) => {
+                    x.copy_from_slice(u);
+                    Err(BadSample::NonFinite(v))
+                }
+                None => Ok(()),
+            };
+        }
+        let pdf = self.proposal.sample(u, x);
+        (self.f)(x, out);
+        for v in out.iter_mut() {
+            if !v.is_finite() {
+                return Err(BadSample::NonFinite(*v));
+            }
+            if pdf > 0.0 {
+                *v /= pdf;
+            } else if *v != 0.0 {
+                return Err(BadSample::ZeroPdf { f: *v });
+            }
+        }
+        Ok(())
+    }
+}

@@ -6,7 +6,7 @@ use super::interval::Estimate;
 use super::mean_var::MeanVar;
 use serde::Serialize;
 
-/// The result of [`Integrator::integrate_control_variate`].
+/// The result of [`Integrator::integrate_control_variate`](super::Integrator::integrate_control_variate).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ControlVariate {
     /// The controlled estimate `F̂ − β (Ĝ − G)`.

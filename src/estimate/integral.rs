@@ -31,7 +31,7 @@ pub struct Integral {
     pub samples: u64,
     /// Independent replicates.
     pub replicates: u32,
-    /// Samples left out as non-finite (with [`NonFinitePolicy::Count`]).
+    /// Samples left out as non-finite (with [`NonFinitePolicy::Count`](super::NonFinitePolicy::Count)).
     pub nonfinite: u64,
 }
 

@@ -196,7 +196,7 @@ impl Integrator {
 
     /// `∫ f` over the support of `proposal`, by importance sampling `f(x)/p(x)`.
     ///
-    /// With a [`BoxDomain`] this is plain Monte Carlo on the box.
+    /// With a [`BoxDomain`](super::BoxDomain) this is plain Monte Carlo on the box.
     ///
     /// # Errors
     /// See [`IntegrateError`].

@@ -2,24 +2,14 @@
 //! thread and on all threads (throughput in pixels).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mcint::experiment::scenes;
 use mcint::experiment::threads::one_and_all_threads;
-use mcint::render::{LightStrategy, RenderOptions, Scene, render};
-use mcint::sampler::SamplerKind;
+use mcint::render::{RenderOptions, render};
 use std::hint::black_box;
 
 fn cornell(c: &mut Criterion) {
-    let scene = Scene::builtin("cornell").unwrap();
-    let opts = RenderOptions {
-        width: 64,
-        height: 64,
-        spp: 4,
-        max_depth: 7,
-        sampler: SamplerKind::Sobol,
-        scramble: None,
-        seed: 0,
-        strategy: LightStrategy::Mis,
-        russian_roulette: None,
-    };
+    let scene = scenes::cornell().unwrap();
+    let opts = RenderOptions::new(64, 64, 4);
     let mut group = c.benchmark_group("render_cornell");
     group.sample_size(10);
     group.throughput(Throughput::Elements(64 * 64));

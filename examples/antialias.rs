@@ -10,12 +10,15 @@
 //! the covered fraction of the pixel, known exactly. The radiance jumps at the edges, where
 //! stratified and QMC samples reduce the error from `n^-1/2` toward `n^-3/4`.
 //!
-//! Writes `target/antialias-<sampler>.png` and prints the RMSE of each sampler at 16 spp. Run
-//! with `cargo run --release --example antialias`.
+//! Prints the RMSE of each sampler at 16 spp and writes the renders side by side, labelled, to
+//! `antialias.png` in the system's temporary folder (the path is printed). Run with
+//! `cargo run --release --example antialias` from anywhere.
 
 use glam::DVec3;
 use mcint::experiment::edge::EdgeScene;
-use mcint::render::{Image, LightStrategy, RenderOptions, edge, render};
+use mcint::experiment::scenes::edge;
+use mcint::plot::{Panel, image_grid};
+use mcint::render::{Image, LightStrategy, RenderOptions, render};
 use mcint::sampler::SamplerKind;
 
 fn main() {
@@ -27,30 +30,31 @@ fn main() {
             exact.pixels[(j * e.width + i) as usize] = DVec3::splat(e.coverage(i, j));
         }
     }
-    let mut rmse = Vec::new();
+    let (mut rmse, mut images, mut captions) = (Vec::new(), Vec::new(), Vec::new());
     for sampler in SamplerKind::ALL {
         let opts = RenderOptions {
-            width: e.width,
-            height: e.height,
-            spp: 16,
             max_depth: 0, // emitters only: the pixel integral of Le
             sampler,
-            scramble: None,
             seed: 1,
             strategy: LightStrategy::Bsdf,
-            russian_roulette: None,
+            ..RenderOptions::new(e.width, e.height, 16)
         };
         let r = render(&scene, &opts, || {}).expect("16 = 4² suits every sampler");
         let err = r.image.rmse(&exact).expect("same size");
         println!("{:<11} RMSE {err:.4e}", sampler.name());
-        r.image
-            .upscaled(4)
-            .write(std::path::Path::new(&format!(
-                "target/antialias-{sampler}.png"
-            )))
-            .expect("target/ is writable");
+        captions.push(format!("{sampler}: RMSE {err:.3}"));
+        images.push(r.image);
         rmse.push(err);
     }
+    let panels: Vec<Panel> = images
+        .iter()
+        .zip(&captions)
+        .map(|(image, caption)| Panel { caption, image })
+        .collect();
+    let path = std::env::temp_dir().join("antialias.png");
+    image_grid(&path, "The edge scene at 16 spp", &panels, panels.len(), 4)
+        .expect("the temporary folder is writable");
+    println!("wrote {}", path.display());
     // Every stratified or QMC design beats iid points on the same budget.
     assert!(rmse[1..].iter().all(|&e| e < rmse[0]));
 }

@@ -8,12 +8,13 @@
 //! RMSE ∝ N^b:  iid, LHS b = −1/2;  jittered b = −1/2 − 1/d = −1;  scrambled Sobol b ≈ −3/2.
 //! ```
 //!
-//! Writes `target/convergence.png` and prints the fitted slopes. Run with
-//! `cargo run --release --example convergence`.
+//! Prints the fitted slopes and writes the log-log plot to `convergence.png` in the system's
+//! temporary folder (the path is printed). Run with `cargo run --release --example convergence`
+//! from anywhere.
 
 use mcint::estimate::FnIntegrand;
 use mcint::experiment::convergence::ConvergenceStudy;
-use mcint::plot::convergence_plot;
+use mcint::plot::{LogLogSeries, log_log_plot};
 use mcint::sampler::SamplerKind;
 
 fn main() {
@@ -35,8 +36,24 @@ fn main() {
             c.theory_slope
         );
     }
-    let path = std::path::Path::new("target/convergence.png");
-    convergence_plot(path, "∫∫ exp(xy): RMSE against N", &curves).expect("target/ is writable");
+    // Any study plots the same way: a series per curve, with its fit and theory's slope.
+    let series: Vec<LogLogSeries> = curves
+        .iter()
+        .map(|c| LogLogSeries {
+            label: c.label(),
+            points: c.points(),
+            fit: Some((c.slope, c.intercept)),
+            guide_slope: Some(c.theory_slope),
+        })
+        .collect();
+    let path = std::env::temp_dir().join("convergence.png");
+    log_log_plot(
+        &path,
+        "∫∫ exp(xy): RMSE against N",
+        ("samples N", "RMSE"),
+        &series,
+    )
+    .expect("the temporary folder is writable");
     println!("wrote {}", path.display());
     let sobol = curves
         .iter()

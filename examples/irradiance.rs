@@ -15,23 +15,25 @@
 
 use glam::DVec3;
 use mcint::estimate::Integrator;
-use mcint::experiment::irradiance::{Irradiance, Strategy};
+use mcint::experiment::irradiance::IrradianceProblem;
 use mcint::light::Light;
+use mcint::render::IrradianceStrategy;
 use mcint::sampler::SamplerKind;
 
 fn main() {
-    let light = Light::Disk {
-        center: DVec3::new(0.0, 0.0, 1.0),
-        normal: -DVec3::Z,
-        radius: 0.1,
-        radiance: 50.0,
-    };
+    let light = Light::disk(DVec3::Z, -DVec3::Z, 0.1, DVec3::splat(50.0)).expect("a valid disk");
     let integrator = Integrator::new(SamplerKind::Sobol, 1 << 14).seed(7);
     for strategy in ["uniform", "cosine", "light", "mis"] {
-        let strategy: Strategy = strategy.parse().expect("a known strategy");
-        let e = Irradiance::new(light, DVec3::ZERO, DVec3::Z, strategy).expect("a valid receiver");
+        let strategy: IrradianceStrategy = strategy.parse().expect("a known strategy");
+        let problem = IrradianceProblem {
+            light,
+            point: DVec3::ZERO,
+            normal: DVec3::Z,
+            strategy,
+        };
+        let e = problem.estimator().expect("a valid receiver");
         let r = integrator.run(&e).expect("finite radiance")[0].estimate;
-        let exact = e.exact().expect("on-axis disk has a closed form");
+        let exact = problem.exact().expect("on-axis disk has a closed form");
         println!(
             "{strategy:<8} E = {:.6} ± {:.1e}   (exact {exact:.6})",
             r.mean, r.std_error

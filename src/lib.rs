@@ -34,7 +34,11 @@
 pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;
+pub mod geometry;
+mod hash;
+pub mod io;
 pub mod light;
+pub mod name;
 pub mod plot;
 pub mod render;
 pub mod sampler;

@@ -3,7 +3,6 @@
 
 mod cli;
 
-use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -20,11 +19,11 @@ fn main() -> ExitCode {
         }
         default_hook(info);
     }));
-    let args = match cli::Cli::try_parse() {
-        Ok(args) => args,
+    let (args, given) = match cli::parse() {
+        Ok(parsed) => parsed,
         Err(e) => return cli::report_parse_error(e),
     };
-    match cli::run(args) {
+    match cli::run(args, &given) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

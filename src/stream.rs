@@ -27,7 +27,7 @@
 //! assert_eq!(root.replicate(3).child(7), StreamKey::new(42).replicate(3).child(7));
 //! ```
 
-use crate::sampler::hash::{GOLDEN_GAMMA, mix64};
+use crate::hash::{GOLDEN_GAMMA, mix64};
 
 /// A 64-bit key naming one random stream (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -80,7 +80,7 @@ impl StreamKey {
 /// ```
 pub fn permutation(out: &mut [u32], key: u32) {
     debug_assert!(out.len() as u64 <= 1 << 32);
-    crate::sampler::hash::permutation(out, key);
+    crate::hash::permutation(out, key);
 }
 
 #[cfg(test)]

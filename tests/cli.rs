@@ -1,19 +1,8 @@
 //! The command line: output shapes, thread-count independence and one-line errors.
 
-use std::process::{Command, Output};
+mod common;
 
-fn mcint(args: &[&str], threads: Option<&str>) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mcint"));
-    cmd.args(args);
-    if let Some(t) = threads {
-        cmd.env("RAYON_NUM_THREADS", t);
-    }
-    cmd.output().expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
+use common::{mcint, one_line_error, stdout};
 
 #[test]
 fn pi_json_has_the_documented_keys() {
@@ -153,16 +142,6 @@ fn points_round_trip_exactly_as_csv_and_json() {
     assert_eq!(stdout(&o), "0.0,0.0\n0.5,0.3333333333333333\n");
 }
 
-/// Runs a command that must fail and returns its one-line message.
-fn one_line_error(args: &[&str]) -> String {
-    let o = mcint(args, None);
-    assert!(!o.status.success(), "{args:?} succeeded");
-    assert!(o.stdout.is_empty(), "{args:?} printed to stdout");
-    let err = String::from_utf8(o.stderr).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    err
-}
-
 #[test]
 fn bad_input_gets_one_line_and_a_non_zero_exit() {
     let cases: &[(&[&str], &str)] = &[
@@ -256,7 +235,7 @@ fn bad_input_gets_one_line_and_a_non_zero_exit() {
             &["points", "--dim", "2", "--samples", "4", "--format", "xml"],
             "csv, json",
         ),
-        (&["pi", "--threads", "0"], "at least 1"),
+        (&["pi", "--threads", "0"], "between 1 and"),
         (&["frobnicate"], "frobnicate"),
         (
             &[

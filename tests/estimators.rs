@@ -1,9 +1,12 @@
 //! Estimators: Welford/Chan accuracy, interval coverage, importance sampling, variance
 //! reduction, and bad input.
 
+mod common;
+
+use common::{coverage, coverage_band};
 use mcint::estimate::{
-    BoxDomain, Heuristic, IntegrateError, Integrator, Marginal, MeanVar, Mis, NonFinitePolicy,
-    ProductProposal, Proposal, ProposalError, Unit,
+    BoxDomain, FnIntegrand, Heuristic, IntegrateError, Integrator, Marginal, MeanVar, Mis,
+    NonFinitePolicy, ProductProposal, Proposal, ProposalError, Unit,
 };
 use mcint::experiment::functions::{Family as Genz, TestFunction};
 use mcint::experiment::peak::{gaussian_peak, gaussian_peak_exact, gaussian_peak_proposal};
@@ -87,23 +90,6 @@ fn accumulator_state_round_trips_through_json() {
     assert_eq!(acc, back);
 }
 
-/// The fraction of `trials` seeded runs whose 95% interval covers `exact`.
-fn coverage(integrator: Integrator, f: &TestFunction, trials: u64) -> f64 {
-    let cube = BoxDomain::unit(f.dim()).unwrap();
-    let exact = f.exact().unwrap();
-    let covered = (0..trials)
-        .filter(|&seed| {
-            let r = integrator
-                .seed(seed)
-                .integrate(|x| f.eval(x), &cube)
-                .unwrap();
-            let (lo, hi) = r.estimate.interval(0.95);
-            lo <= exact && exact <= hi
-        })
-        .count();
-    covered as f64 / trials as f64
-}
-
 #[test]
 fn intervals_cover_at_their_level_for_iid_and_rqmc() {
     // 2000 trials: the 99.9% binomial band around 0.95 is 0.95 ± 3.29·√(0.95·0.05/2000) =
@@ -114,19 +100,24 @@ fn intervals_cover_at_their_level_for_iid_and_rqmc() {
         TestFunction::new(Genz::Oscillatory, 2, &[1.5], &[0.2]).unwrap(),
     ];
     for f in &functions {
-        let iid = coverage(Integrator::new(SamplerKind::Uniform, 256), f, 2000);
+        let (g, exact) = (
+            FnIntegrand::new(f.dim(), |x: &[f64]| f.eval(x)),
+            f.exact().unwrap(),
+        );
+        let iid = coverage(Integrator::new(SamplerKind::Uniform, 256), &g, exact, 2000);
         assert!(
-            (0.934..=0.966).contains(&iid),
+            coverage_band(2000).contains(&iid),
             "{} iid coverage {iid}",
             f.family()
         );
         let rqmc = coverage(
             Integrator::new(SamplerKind::Sobol, 256).replicates(16),
-            f,
+            &g,
+            exact,
             2000,
         );
         assert!(
-            (0.934..=0.966).contains(&rqmc),
+            coverage_band(2000).contains(&rqmc),
             "{} RQMC coverage {rqmc}",
             f.family()
         );

@@ -1,11 +1,12 @@
 //! Convergence studies, variance tables and their outputs.
 
+mod common;
+
 use mcint::estimate::FnIntegrand;
 use mcint::experiment::convergence::{ConvergenceStudy, theory_slope};
 use mcint::experiment::pi::PiIndicator;
 use mcint::experiment::variance::{Method, variance_table};
 use mcint::sampler::SamplerKind;
-use std::process::Command;
 
 /// A smooth 2-D integrand: ∫∫ e^{xy} dx dy = Σ 1/(k·k!) for k ≥ 1.
 fn smooth() -> (FnIntegrand<impl Fn(&[f64]) -> f64 + Sync>, f64) {
@@ -103,11 +104,9 @@ fn variance_tables_rank_the_methods() {
     }
 }
 
+/// The binary with the default thread count.
 fn mcint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mcint"))
-        .args(args)
-        .output()
-        .unwrap()
+    common::mcint(args, None)
 }
 
 #[test]
@@ -252,7 +251,7 @@ fn bad_converge_options_get_one_line() {
                 "--max-samples",
                 "32",
             ][..],
-            "--min-samples ≤ --max-samples",
+            "--min-samples/--max-samples: the sample range needs 2 ≤ smallest N ≤ largest N",
         ),
         (
             &["converge", "--out", "x.png", "--samplers", "uniform,sobel"][..],

@@ -1,25 +1,36 @@
 //! The ray tracer: furnace tests, the truncated Neumann series, exact pixel coverage,
 //! irradiance with visibility, determinism and malformed scene files.
 
+mod common;
+
 use glam::DVec3;
+use mcint::estimate::Integrator;
 use mcint::experiment::convergence::{ConvergenceRow, fit_log_log};
 use mcint::experiment::edge::EdgeScene;
+use mcint::experiment::irradiance::IrradianceProblem;
+use mcint::experiment::scenes::{self, DISK_LIGHT, cornell, disk_over_plane, edge, furnace};
+use mcint::geometry::{Ray, Shape};
+use mcint::light::{Environment, Light};
 use mcint::render::*;
 use mcint::sampler::SamplerKind;
 use statrs::distribution::{Binomial, DiscreteCDF};
 
+/// 16 × 16 pixels, seed 1, every output.
 fn opts(spp: u32, max_depth: u32, sampler: SamplerKind, strategy: LightStrategy) -> RenderOptions {
     RenderOptions {
-        width: 16,
-        height: 16,
-        spp,
         max_depth,
         sampler,
-        scramble: None,
         seed: 1,
         strategy,
-        russian_roulette: None,
+        std_error: true,
+        terms: true,
+        ..RenderOptions::new(16, 16, spp)
     }
+}
+
+/// The terms of a render that asked for them.
+fn terms(r: &Render) -> &[Image] {
+    r.terms.as_deref().expect("terms were asked for")
 }
 
 const STRATEGIES: [LightStrategy; 3] = [
@@ -31,7 +42,14 @@ const STRATEGIES: [LightStrategy; 3] = [
 /// The image mean and its standard error (pixels are independent).
 fn mean_and_error(r: &Render) -> (DVec3, DVec3) {
     let n = r.image.pixels.len() as f64;
-    let var: DVec3 = r.std_error.pixels.iter().map(|e| *e * *e).sum();
+    let var: DVec3 = r
+        .std_error
+        .as_ref()
+        .expect("std_error was asked for")
+        .pixels
+        .iter()
+        .map(|e| *e * *e)
+        .sum();
     (r.image.mean(), (var).powf(0.5) / n)
 }
 
@@ -49,7 +67,10 @@ fn a_diffuse_sphere_in_a_uniform_environment_shows_albedo_times_radiance() {
             .unwrap();
             // The central pixels see only the sphere: a·L.
             for (x, y) in [(7, 7), (8, 8), (7, 8), (8, 7)] {
-                let (v, e) = (r.image.get(x, y).x, r.std_error.get(x, y).x);
+                let (v, e) = (
+                    r.image.get(x, y).x,
+                    r.std_error.as_ref().unwrap().get(x, y).x,
+                );
                 if strategy == LightStrategy::Bsdf {
                     assert!((v - a * l).abs() < 1e-12, "depth {depth} {strategy:?}: {v}");
                 } else {
@@ -128,17 +149,17 @@ fn a_closed_enclosure_gives_the_partial_sums_of_the_neumann_series() {
                     "depth {depth}"
                 );
             } else {
-                // Light sampling is nearly exact inside a sphere (cos θ cos θ' / d² is constant);
-                // the 1e-7 ray offset then shows as a relative bias of that order.
+                // Light sampling inside a sphere is by area: cos θ cos θ' / d² is constant, so
+                // the estimate is nearly exact.
                 assert!(
-                    (m.x - exact).abs() <= 5.0 * e.x + 1e-6 * exact,
+                    (m.x - exact).abs() <= 5.0 * e.x + 1e-9 * exact,
                     "depth {depth} {strategy:?}: {} ± {} vs {exact}",
                     m.x,
                     e.x
                 );
             }
             // The terms are the series: term k = a^k Le.
-            for (k, t) in r.terms.iter().enumerate() {
+            for (k, t) in terms(&r).iter().enumerate() {
                 let (tm, want) = (t.mean().x, le * a.powi(k as i32));
                 let tolerance = if strategy == LightStrategy::Bsdf {
                     1e-12
@@ -156,7 +177,7 @@ fn a_closed_enclosure_gives_the_partial_sums_of_the_neumann_series() {
 
 #[test]
 fn the_terms_sum_to_the_image_and_depth_zero_shows_only_emitters() {
-    let scene = Scene::builtin("cornell").unwrap();
+    let scene = cornell().unwrap();
     let r = render(
         &scene,
         &RenderOptions {
@@ -168,24 +189,148 @@ fn the_terms_sum_to_the_image_and_depth_zero_shows_only_emitters() {
     )
     .unwrap();
     for (i, p) in r.image.pixels.iter().enumerate() {
-        let sum: DVec3 = r.terms.iter().map(|t| t.pixels[i]).sum();
+        let sum: DVec3 = terms(&r).iter().map(|t| t.pixels[i]).sum();
         assert!((sum - *p).abs().max_element() < 1e-9);
     }
     // Term 0 is black except where the light is seen (the top middle).
-    let lit = r.terms[0]
+    let lit = terms(&r)[0]
         .pixels
         .iter()
         .filter(|p| p.max_element() > 0.0)
         .count();
     assert!(lit > 0 && lit < 10, "{lit} pixels see the light");
-    assert!(r.terms[1].mean().max_element() > 0.0);
+    assert!(terms(&r)[1].mean().max_element() > 0.0);
+    // Without asking, neither the terms nor the error image are kept.
+    let plain = RenderOptions {
+        terms: false,
+        std_error: false,
+        ..opts(4, 3, SamplerKind::Sobol, LightStrategy::Mis)
+    };
+    let q = render(&scene, &plain, || {}).unwrap();
+    assert!(q.terms.is_none() && q.std_error.is_none());
+}
+
+/// Pixel samples are keyed by (seed, pixel, dimension pair) only, so a render one bounce deeper
+/// traces the same paths and adds exactly their next term: the terms `R⁰Le … RᵏLe` of the
+/// depth-`k + 1` image equal those of the depth-`k` image bit for bit, for every sampler and
+/// strategy, with roulette too; the images differ by the new term (to rounding).
+#[test]
+fn a_deeper_render_extends_the_same_paths_by_one_term() {
+    let scene = cornell().unwrap();
+    for sampler in [
+        SamplerKind::Sobol,
+        SamplerKind::Uniform,
+        SamplerKind::Halton,
+    ] {
+        for strategy in [LightStrategy::Mis, LightStrategy::Bsdf] {
+            for russian_roulette in [None, Some(2)] {
+                let o = |max_depth| RenderOptions {
+                    russian_roulette,
+                    ..opts(16, max_depth, sampler, strategy)
+                };
+                for k in [1u32, 3] {
+                    let (a, b) = (
+                        render(&scene, &o(k), || {}).unwrap(),
+                        render(&scene, &o(k + 1), || {}).unwrap(),
+                    );
+                    let (ta, tb) = (terms(&a), terms(&b));
+                    assert_eq!(
+                        ta,
+                        &tb[..=k as usize],
+                        "{sampler} {strategy} {russian_roulette:?} depth {k}"
+                    );
+                    let added = &tb[k as usize + 1];
+                    assert!(added.mean().max_element() > 0.0);
+                    for ((pa, pb), t) in a
+                        .image
+                        .pixels
+                        .iter()
+                        .zip(&b.image.pixels)
+                        .zip(&added.pixels)
+                    {
+                        assert!((*pb - *pa - *t).abs().max_element() <= 1e-12 * pb.max_element());
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A closed box of 6 quads with the camera inside and a bright environment outside: no path
+/// and no shadow ray may leave it, so every pixel is exactly black. One camera sees the whole
+/// box; the other looks at an edge through a field of view 2·10⁻⁷ wide, so that every path
+/// starts within that distance of the adjacent face — where a fixed hit threshold of 10⁻⁷ let
+/// about one bounce in ten escape.
+#[test]
+fn light_does_not_leak_into_a_closed_box() {
+    let (x, y, z) = (2.0 * DVec3::X, 2.0 * DVec3::Y, 2.0 * DVec3::Z);
+    let o = DVec3::splat(-1.0);
+    let quad = |corner, edge1, edge2| Shape::Quad {
+        corner,
+        edge1,
+        edge2,
+    };
+    let walls = vec![
+        quad(o, x, y),
+        quad(o + z, y, x),
+        quad(o, z, x),
+        quad(o + y, x, z),
+        quad(o, y, z),
+        quad(o + x, z, y),
+    ];
+    let white = Material {
+        albedo: DVec3::splat(0.95),
+        emission: DVec3::ZERO,
+        two_sided: false,
+    };
+    let whole = Camera {
+        origin: DVec3::splat(-0.2),
+        look_at: DVec3::splat(1.0),
+        up: DVec3::Y,
+        fov: 120.0,
+    };
+    let edge = Camera {
+        origin: DVec3::ZERO,
+        look_at: DVec3::new(1.0, 0.0, 1.0),
+        up: DVec3::Y,
+        fov: 1e-5,
+    };
+    for camera in [whole, edge] {
+        let scene = Scene::new(
+            camera,
+            walls.clone(),
+            vec![white; 6],
+            Some(Environment::uniform(DVec3::splat(1e6)).unwrap()),
+            Settings::default(),
+        )
+        .unwrap();
+        for strategy in [LightStrategy::Bsdf, LightStrategy::Mis] {
+            let o = RenderOptions {
+                width: 64,
+                height: 64,
+                ..opts(64, 12, SamplerKind::Uniform, strategy)
+            };
+            let r = render(&scene, &o, || {}).unwrap();
+            let lit = r
+                .image
+                .pixels
+                .iter()
+                .filter(|p| p.max_element() > 0.0)
+                .count();
+            assert_eq!(
+                lit, 0,
+                "{strategy}, fov {}: {lit} pixels saw the outside",
+                camera.fov
+            );
+        }
+    }
 }
 
 #[test]
 fn the_cornell_box_mean_matches_mitsuba() {
     // Mitsuba 3.9.1 path tracer, max_depth 8 (= 7 bounces), 256² at 64 spp: (0.2400, 0.1410,
     // 0.0599). The image mean barely depends on resolution; at 64² × 64 spp its noise is ~0.3%.
-    let scene = Scene::builtin("cornell").unwrap();
+    let scene = cornell().unwrap();
     let o = RenderOptions {
         width: 64,
         height: 64,
@@ -273,7 +418,6 @@ fn stratified_and_qmc_pixel_errors_fall_faster_than_iid() {
 
 #[test]
 fn irradiance_in_the_disk_over_plane_scene_matches_the_closed_form() {
-    let scene = Scene::builtin("disk").unwrap();
     let (center, r, l) = DISK_LIGHT;
     let h = center.z;
     for rho in [0.0, 0.3, 1.0] {
@@ -281,28 +425,135 @@ fn irradiance_in_the_disk_over_plane_scene_matches_the_closed_form() {
         let (a, b) = (h * h + rho * rho - r * r, h * h + rho * rho + r * r);
         let exact =
             std::f64::consts::PI * l / 2.0 * (1.0 - a / (b * b - 4.0 * r * r * rho * rho).sqrt());
-        for strategy in STRATEGIES {
-            let (e, se) = irradiance_at(
-                &scene,
+        for strategy in IrradianceStrategy::ALL {
+            let e = Irradiance::new(
+                disk_over_plane().unwrap(),
                 DVec3::new(rho, 0.0, 0.0),
                 DVec3::Z,
                 strategy,
-                SamplerKind::Uniform,
-                1 << 16,
-                3,
             )
             .unwrap();
+            let est = Integrator::new(SamplerKind::Uniform, 1 << 16)
+                .seed(3)
+                .run(&e)
+                .unwrap()[0]
+                .estimate;
             assert!(
-                (e - exact).abs() <= 5.0 * se,
-                "ρ {rho} {strategy:?}: {e} ± {se} vs {exact}"
+                (est.mean - exact).abs() <= 5.0 * est.std_error,
+                "ρ {rho} {strategy}: {est:?} vs {exact}"
             );
         }
     }
 }
 
+/// One light code path: `mcint irradiance` for the disk light of the disk-over-plane scene
+/// gives, at matched samples and seed, the estimate of the renderer's own irradiance estimator
+/// at a point of that scene's floor (the floor occludes nothing above it) to rounding — the
+/// floor's size moves the rays' origins off it by ~10⁻¹³ more — and the library's
+/// `IrradianceProblem` exactly; and the path tracer's pixels at depth 1 see that irradiance
+/// times albedo/π.
+#[test]
+fn mcint_irradiance_and_the_renderer_share_one_light_path() {
+    let (center, radius, l) = DISK_LIGHT;
+    let point = DVec3::new(0.2, -0.1, 0.0);
+    for strategy in ["light", "mis", "cosine"] {
+        let v = common::json(&[
+            "irradiance",
+            "--light",
+            "disk",
+            "--center",
+            &format!("{},{},{}", center.x, center.y, center.z),
+            "--radius",
+            &radius.to_string(),
+            "--radiance",
+            &l.to_string(),
+            "--point",
+            "0.2,-0.1,0",
+            "--strategy",
+            strategy,
+            "--samples",
+            "4096",
+            "--seed",
+            "7",
+            "--json",
+        ]);
+        let strategy: IrradianceStrategy = strategy.parse().unwrap();
+        let run = |e: &Irradiance| {
+            Integrator::new(SamplerKind::Sobol, 4096)
+                .seed(7)
+                .run(e)
+                .unwrap()[0]
+                .estimate
+        };
+        let light = Light::disk(center, -DVec3::Z, radius, DVec3::splat(l)).unwrap();
+        let alone = run(&IrradianceProblem {
+            light,
+            point,
+            normal: DVec3::Z,
+            strategy,
+        }
+        .estimator()
+        .unwrap());
+        let (estimate, std_error) = (
+            v["estimate"].as_f64().unwrap(),
+            v["std_error"].as_f64().unwrap(),
+        );
+        assert_eq!(
+            (estimate, std_error),
+            (alone.mean, alone.std_error),
+            "{strategy}"
+        );
+        let in_scene =
+            run(&Irradiance::new(disk_over_plane().unwrap(), point, DVec3::Z, strategy).unwrap());
+        assert!(
+            (in_scene.mean / estimate - 1.0).abs() < 1e-11,
+            "{strategy}: {in_scene:?} vs {estimate}"
+        );
+        assert!(
+            (in_scene.std_error / std_error - 1.0).abs() < 1e-8,
+            "{strategy}: {in_scene:?} vs {std_error}"
+        );
+    }
+    // The renderer's pixel: a camera straight above `point` with a tiny field of view sees a
+    // patch of floor 1e-4 wide around it; at depth 1 with light sampling its radiance is
+    // (albedo/π) E, E from the same light sampling (the plane's albedo is 0.5).
+    let mut scene = disk_over_plane().unwrap();
+    scene.camera = Camera {
+        origin: point + DVec3::new(0.0, 0.0, 0.5),
+        look_at: point,
+        up: DVec3::Y,
+        fov: 0.01,
+    };
+    let o = RenderOptions {
+        max_depth: 1,
+        strategy: LightStrategy::Light,
+        std_error: true,
+        ..RenderOptions::new(1, 1, 4096)
+    };
+    let px = render(&scene, &o, || {}).unwrap();
+    let e = Irradiance::new(
+        disk_over_plane().unwrap(),
+        point,
+        DVec3::Z,
+        IrradianceStrategy::Light,
+    )
+    .unwrap();
+    let irr = Integrator::new(SamplerKind::Uniform, 1 << 16)
+        .run(&e)
+        .unwrap()[0]
+        .estimate;
+    let (pixel, pixel_se) = (px.image.get(0, 0).x, px.std_error.unwrap().get(0, 0).x);
+    let want = 0.5 / std::f64::consts::PI * irr.mean;
+    let se = (pixel_se.powi(2) + (0.5 / std::f64::consts::PI * irr.std_error).powi(2)).sqrt();
+    assert!(
+        (pixel - want).abs() <= 5.0 * se,
+        "{pixel} ± {pixel_se} vs {want}"
+    );
+}
+
 #[test]
 fn images_are_identical_for_one_and_two_threads() {
-    let scene = Scene::builtin("cornell").unwrap();
+    let scene = cornell().unwrap();
     for sampler in SamplerKind::ALL {
         let o = opts(4, 3, sampler, LightStrategy::Mis);
         let run = |t| {
@@ -366,7 +617,7 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
         obj.file_name().unwrap().to_str().unwrap()
     );
     let s = Scene::from_toml_file(&scene_file("good.toml", &good)).unwrap();
-    assert_eq!(s.shapes.len(), 2);
+    assert_eq!(s.shapes().len(), 2);
     let cases = [
         (
             "nocamera.toml",
@@ -404,7 +655,7 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
             format!(
                 "{CAMERA}[materials.a]\nalbedo = [1,1,1]\n[[objects]]\ntype = \"sphere\"\ncenter = [0,0,0]\nradius = 0\nmaterial = \"a\"\n"
             ),
-            "zero",
+            "[[objects]] entry 1 (sphere): the radius must be a finite number > 0 (got 0)",
         ),
         (
             "albedo.toml",
@@ -430,7 +681,7 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
         assert!(e.contains(needle), "{name}: {e}");
     }
     assert!(
-        Scene::load("nowhere")
+        scenes::load("nowhere")
             .unwrap_err()
             .to_string()
             .contains("cornell, furnace, disk, edge")
@@ -442,7 +693,7 @@ fn scene_files_load_and_malformed_ones_say_what_is_wrong() {
     let e = Scene::from_toml_file(&scene_file("badobj.toml", &text))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("bad.obj line 1"), "{e}");
+    assert!(e.contains("bad.obj") && e.contains("entry 1 (mesh)"), "{e}");
 }
 
 #[test]

@@ -3,11 +3,13 @@
 
 mod common;
 
-use common::{all_points, chi2_critical};
+use common::all_points;
+use glam::DVec2;
 use mcint::sampler::{
     AnySampler, Halton, LatinHypercube, Sampler, SamplerError, SamplerKind, Scramble, Sobol,
     Stratified, Uniform,
 };
+use mcint::warp::chi2::{Chi2Outcome, ChiSquareTest};
 
 /// `scipy.stats.qmc.Sobol(d=5, scramble=False).random(16)` (scipy 1.17.1).
 const SCIPY_SOBOL_D5: [f64; 80] = [
@@ -189,39 +191,54 @@ fn scrambled_halton_keeps_one_point_per_interval() {
     }
 }
 
-/// Chi-square test of the 2-D histogram of dimensions (`a`, `b`) on a 16 × 16 grid.
-///
-/// For iid points the statistic is χ²(255); the test rejects above its 1 − 10⁻⁴ quantile, so a
-/// correct iid sampler fails one seed with probability 10⁻⁴. Stratified and QMC designs are more
-/// uniform than iid and give far smaller statistics.
-fn chi2_uniform_2d(s: &AnySampler, a: usize, b: usize) -> (f64, f64) {
-    const BINS: usize = 16;
-    let d = s.dim();
-    let n = s.num_points() as usize;
-    let mut hist = vec![0u64; BINS * BINS];
-    for p in all_points(s).chunks_exact(d) {
-        assert!(p.iter().all(|x| (0.0..1.0).contains(x)));
-        let (x, y) = ((p[a] * BINS as f64) as usize, (p[b] * BINS as f64) as usize);
-        hist[x * BINS + y] += 1;
+/// Dimensions `a` and `b` of a design as a 2-D design of its own: any type can be a sampler.
+#[derive(Debug)]
+struct Projection<'a> {
+    design: &'a AnySampler,
+    dims: [usize; 2],
+}
+
+impl Sampler for Projection<'_> {
+    fn dim(&self) -> usize {
+        2
     }
-    let expected = n as f64 / (BINS * BINS) as f64;
-    let stat = hist
-        .iter()
-        .map(|&o| (o as f64 - expected).powi(2) / expected)
-        .sum();
-    (stat, chi2_critical(BINS * BINS - 1, 1e-4))
+
+    fn num_points(&self) -> u64 {
+        self.design.num_points()
+    }
+
+    fn point(&self, index: u64, out: &mut [f64]) {
+        let mut p = vec![0.0; self.design.dim()];
+        self.design.point(index, &mut p);
+        out.copy_from_slice(&[p[self.dims[0]], p[self.dims[1]]]);
+    }
+}
+
+/// The library's chi-square harness on the 16 × 16 histogram of dimensions (`a`, `b`) against
+/// the uniform density, at α = 10⁻⁴: a correct iid sampler fails one seed with probability
+/// 10⁻⁴. Stratified and QMC designs are more uniform than iid and give far smaller statistics.
+fn chi2_uniform_2d(s: &AnySampler, a: usize, b: usize) -> Chi2Outcome {
+    let mut test = ChiSquareTest::new([16, 16], s.num_points());
+    test.significance = 1e-4;
+    let projection = Projection {
+        design: s,
+        dims: [a, b],
+    };
+    test.planar(
+        &projection,
+        |u| DVec2::new(u[0], u[1]),
+        |_| 1.0,
+        DVec2::ZERO,
+        DVec2::ONE,
+    )
 }
 
 #[test]
 fn every_sampler_passes_a_chi_square_uniformity_test() {
     for s in every_sampler(4, 1 << 16, 2024) {
         for (a, b) in [(0, 1), (2, 3), (0, 3)] {
-            let (stat, critical) = chi2_uniform_2d(&s, a, b);
-            assert!(
-                stat < critical,
-                "{:?} dims ({a},{b}): χ² = {stat} ≥ {critical}",
-                s.kind()
-            );
+            let o = chi2_uniform_2d(&s, a, b);
+            assert!(o.passed, "{:?} dims ({a},{b}): {o}", s.kind());
         }
     }
     // The unscrambled sequences too.
@@ -229,8 +246,8 @@ fn every_sampler_passes_a_chi_square_uniformity_test() {
         let s = kind
             .build_scrambled(2, 1 << 16, 0, Some(Scramble::None))
             .unwrap();
-        let (stat, critical) = chi2_uniform_2d(&s, 0, 1);
-        assert!(stat < critical, "{kind} unscrambled: χ² = {stat}");
+        let o = chi2_uniform_2d(&s, 0, 1);
+        assert!(o.passed, "{kind} unscrambled: {o}");
     }
 }
 

@@ -8,8 +8,9 @@ use mcint::discrepancy::{DiscrepancyKind, discrepancy};
 use mcint::estimate::{BoxDomain, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
+use mcint::experiment::scenes;
 use mcint::experiment::threads::one_and_all_threads;
-use mcint::render::{LightStrategy, RenderOptions, Scene, render};
+use mcint::render::{RenderOptions, render};
 use mcint::sampler::{Sampler, SamplerKind, Stratified};
 use rayon::ThreadPool;
 use serde::Serialize;
@@ -18,9 +19,8 @@ use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: super::args::JsonArg,
 }
 
 /// One measurement.
@@ -152,18 +152,8 @@ fn discrepancy_row(rows: &mut Vec<Row>) -> CliResult {
 /// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
 /// second is 1e9 / ns_per_unit).
 fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
-    let scene = Scene::builtin("cornell")?;
-    let opts = RenderOptions {
-        width: 64,
-        height: 64,
-        spp: 16,
-        max_depth: 7,
-        sampler: SamplerKind::Sobol,
-        scramble: None,
-        seed: 0,
-        strategy: LightStrategy::Mis,
-        russian_roulette: None,
-    };
+    let scene = scenes::cornell()?;
+    let opts = RenderOptions::new(64, 64, 16);
     for &(threads, ref pool) in pools {
         let start = Instant::now();
         let r = pool.install(|| render(&scene, &opts, || {}))?;
@@ -184,6 +174,7 @@ fn row(workload: &str, sampler: &str, dim: usize, threads: usize, ns_per_unit: f
 }
 
 pub fn run(args: Args, quiet: bool) -> CliResult {
+    let dots = super::progress::visible(quiet) && !args.output.json;
     let mut rows = Vec::new();
     for dim in [2usize, 16] {
         for kind in SamplerKind::ALL {
@@ -206,7 +197,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
                 threads: 1,
                 ns_per_unit: secs * 1e9 / (n as f64 * dim as f64),
             });
-            if !quiet && !args.json {
+            if dots {
                 eprint!(".");
             }
         }
@@ -231,10 +222,10 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     discrepancy_row(&mut rows)?;
     integrate_rows(&mut rows, &pools)?;
     render_rows(&mut rows, &pools)?;
-    if !quiet && !args.json {
+    if dots {
         eprintln!();
     }
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string(&Report { rows })?);
     } else {
         println!(

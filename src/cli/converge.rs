@@ -1,14 +1,13 @@
 //! `mcint converge`: RMSE against N per sampler, fitted slopes, and a log-log plot.
 
 use super::CliResult;
+use super::args::JsonArg;
 use super::problem::ProblemArgs;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use mcint::experiment::convergence::{ConvergenceStudy, SamplerCurve};
-use mcint::plot::convergence_plot;
+use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
+use mcint::experiment::problem::Problem;
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
-use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -40,42 +39,35 @@ pub struct Args {
     /// Also write the rows as CSV.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: JsonArg,
 }
 
 /// What `--json` prints.
 #[derive(Debug, Serialize)]
-pub struct Output<'a> {
-    pub problem: &'a str,
-    pub exact: f64,
-    pub samplers: &'a [SamplerCurve],
+struct Output<'a> {
+    problem: &'a str,
+    exact: f64,
+    samplers: &'a [SamplerCurve],
 }
 
-/// A progress bar on stderr, hidden when stderr is not a terminal or with `--quiet`.
-pub fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if quiet || !std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} designs {elapsed_precise}")
-    {
-        bar.set_style(style);
-    }
-    bar
+/// Checks the plot and CSV paths before any work: shared with the demo.
+pub fn check_outputs(out: &Path, csv: Option<&Path>) -> CliResult {
+    mcint::plot::check_plot_path(out).map_err(|e| format!("--out: {e}"))?;
+    let mut outputs = vec![("--out", out)];
+    outputs.extend(csv.map(|c| ("--csv", c)));
+    super::output::check_distinct(&outputs)
 }
 
 /// Runs a study and writes its plot (and CSV): shared with the demo.
 pub fn study(
-    problem: &super::problem::Problem,
+    problem: &Problem,
     study: &ConvergenceStudy,
-    out: &std::path::Path,
-    csv: Option<&std::path::Path>,
+    out: &Path,
+    csv: Option<&Path>,
     quiet: bool,
 ) -> Result<Vec<SamplerCurve>, Box<dyn std::error::Error>> {
-    let bar = progress_bar(study.tasks(problem.estimator.dim()), quiet);
+    let bar = super::progress::bar(study.tasks(problem.estimator.dim()), "designs", quiet);
     let curves = study.run(
         problem.estimator.as_ref(),
         problem.exact,
@@ -84,50 +76,28 @@ pub fn study(
     )?;
     bar.finish_and_clear();
     let title = format!("{}: RMSE against N", problem.name);
-    convergence_plot(out, &title, &curves)?;
+    super::figures::convergence_plot(out, &title, &curves)?;
     if let Some(path) = csv {
-        let mut f = std::fs::File::create(path)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        writeln!(
-            f,
-            "sampler,samples,rmse,mean_std_error,slope,slope_std_error,theory_slope"
-        )?;
-        for c in &curves {
-            for r in &c.rows {
-                writeln!(
-                    f,
-                    "{},{},{:?},{:?},{:?},{:?},{:?}",
-                    c.sampler,
-                    r.samples,
-                    r.rmse,
-                    r.mean_std_error,
-                    c.slope,
-                    c.slope_std_error,
-                    c.theory_slope
-                )?;
-            }
-        }
+        super::output::write_csv(path, &records(&curves))?;
     }
     Ok(curves)
 }
 
-/// The text table of a study.
 /// The fitted slopes beside theory, one line per sampler.
 pub fn print_slopes(curves: &[SamplerCurve]) {
     println!("{:<11} {:>16} {:>8}", "sampler", "fitted slope", "theory");
     for c in curves {
-        println!(
-            "{:<11} {:>9.3} ± {:<5.3} {:>7.3}",
-            c.sampler.name(),
-            c.slope,
-            c.slope_std_error,
-            c.theory_slope
-        );
+        let slope = if c.slope.is_finite() {
+            format!("{:>9.3} ± {:<5.3}", c.slope, c.slope_std_error)
+        } else {
+            format!("{:>17}", "n/a (needs ≥ 2 N)")
+        };
+        println!("{:<11} {slope} {:>7.3}", c.sampler.name(), c.theory_slope);
     }
 }
 
 /// The slopes, then every row of every curve.
-pub fn print_table(curves: &[SamplerCurve]) {
+fn print_table(curves: &[SamplerCurve]) {
     print_slopes(curves);
     println!();
     println!(
@@ -147,15 +117,24 @@ pub fn print_table(curves: &[SamplerCurve]) {
     }
 }
 
-pub fn run(args: Args, quiet: bool) -> CliResult {
-    let problem = args.problem.resolve()?;
+pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     let study_design = ConvergenceStudy::new(
         args.samplers.clone(),
         args.min_samples,
         args.max_samples,
         args.replicates,
         args.seed,
-    )?;
+    )
+    .map_err(|e| {
+        let flag = match e {
+            ConvergenceError::TooFewReplicates(_) => "--replicates",
+            ConvergenceError::NoSamplers => "--samplers",
+            _ => "--min-samples/--max-samples",
+        };
+        format!("{flag}: {e}")
+    })?;
+    check_outputs(&args.out, args.csv.as_deref())?;
+    let problem = args.problem.resolve(given)?;
     let curves = study(
         &problem,
         &study_design,
@@ -163,7 +142,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         args.csv.as_deref(),
         quiet,
     )?;
-    if args.json {
+    if args.output.json {
         let out = Output {
             problem: &problem.name,
             exact: problem.exact,
@@ -177,10 +156,24 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             "reference"
         };
         println!(
-            "{} ({kind} {:.12}), {} replicates per N\n",
-            problem.name, problem.exact, args.replicates
+            "{} ({kind} {}), {} replicates per N\n",
+            problem.name,
+            super::report::significant(problem.exact, 12),
+            args.replicates
         );
         print_table(&curves);
+        let dim = problem.estimator.dim();
+        if curves.iter().any(|c| {
+            c.sampler == SamplerKind::Stratified
+                && study_design
+                    .sizes(c.sampler, dim)
+                    .iter()
+                    .any(|&n| !n.is_power_of_two())
+        }) {
+            println!(
+                "\n(stratified: N is the largest m^{dim} not above each requested N, shown in its rows)"
+            );
+        }
         if !quiet {
             println!("\nwrote {}", args.out.display());
             if let Some(p) = &args.csv {

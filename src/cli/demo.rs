@@ -1,23 +1,25 @@
 //! `mcint demo`: the tour, written under one folder.
 
-use super::pi::report;
-use super::problem::ProblemArgs;
+use super::args::{EstimateArgs, JsonArg, SamplerArgs};
 use super::report::Report;
-use super::{CliResult, SamplerArgs, converge, variance};
-use clap::Parser;
+use super::{CliResult, converge, variance};
 use glam::DVec3;
 use mcint::estimate::{BoxDomain, Integral, Integrator, Proposal};
 use mcint::experiment::convergence::ConvergenceStudy;
 use mcint::experiment::edge::EdgeScene;
-use mcint::experiment::irradiance::{Irradiance, Strategy};
+use mcint::experiment::functions::{Family, TestFunction};
+use mcint::experiment::irradiance::IrradianceProblem;
 use mcint::experiment::peak::{gaussian_peak, gaussian_peak_exact, gaussian_peak_proposal};
+use mcint::experiment::problem::ProblemSpec;
+use mcint::experiment::scenes;
 use mcint::light::Light;
-use mcint::plot::point_set_plot;
-use mcint::render::{self, Image, LightStrategy, RenderOptions, Scene};
+use mcint::plot::{Panel, image_grid, point_set_plot};
+use mcint::render::{Image, IrradianceStrategy, RenderOptions, render};
 use mcint::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
+use serde::Serialize;
+use std::error::Error;
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -32,9 +34,12 @@ pub struct Args {
 /// Points per sampler in the π table.
 const PI_SAMPLES: u64 = 1 << 20;
 
+type Written = Result<Vec<PathBuf>, Box<dyn Error>>;
+
 pub fn run(args: Args, quiet: bool) -> CliResult {
     fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
+    mcint::io::check_output(&args.out.join("pi.csv"))?;
     let mut written = pi_table(&args)?;
     written.extend(convergence(&args, quiet)?);
     written.extend(point_sets(&args)?);
@@ -50,12 +55,24 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     Ok(())
 }
 
+/// The 2-D Genz Gaussian of the demo's studies.
+fn gaussian_2d() -> Result<ProblemSpec, Box<dyn Error>> {
+    Ok(ProblemSpec::Function(TestFunction::new(
+        Family::Gaussian,
+        2,
+        &[],
+        &[],
+    )?))
+}
+
 /// Convergence plots for π and the 2-D Genz Gaussian: `converge-pi.png`, `converge-gaussian.png`.
-fn convergence(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+fn convergence(args: &Args, quiet: bool) -> Written {
     let mut written = Vec::new();
-    for (problem, file) in [("pi", "converge-pi"), ("gaussian", "converge-gaussian")] {
-        let p =
-            ProblemArgs::parse_from(["problem", "--problem", problem, "--dim", "2"]).resolve()?;
+    for (spec, file) in [
+        (ProblemSpec::Pi, "converge-pi"),
+        (gaussian_2d()?, "converge-gaussian"),
+    ] {
+        let p = spec.resolve()?;
         let study = ConvergenceStudy::new(SamplerKind::ALL.to_vec(), 16, 1 << 14, 32, args.seed)?;
         let png = args.out.join(format!("{file}.png"));
         let csv = args.out.join(format!("{file}.csv"));
@@ -68,7 +85,7 @@ fn convergence(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::er
 }
 
 /// The first points of every design: `points.png`.
-fn point_sets(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+fn point_sets(args: &Args) -> Written {
     const N: u64 = 256;
     let project = |kind: SamplerKind,
                    scramble: Option<Scramble>,
@@ -114,16 +131,15 @@ fn point_sets(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
 }
 
 /// The variance table of the 2-D Genz Gaussian: `variance.csv`.
-fn variance(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let p =
-        ProblemArgs::parse_from(["problem", "--problem", "gaussian", "--dim", "2"]).resolve()?;
+fn variance(args: &Args) -> Written {
+    let p = gaussian_2d()?.resolve()?;
     println!(
         "\nvariance at 4096 evaluations, {} (64 replicates per method):\n",
         p.name
     );
     let path = args.out.join("variance.csv");
     let rows = variance::table(&p, 4096, 64, args.seed, Some(&path))?;
-    variance::print_table(&rows);
+    variance::print_table(&rows, 4096);
     Ok(vec![path])
 }
 
@@ -136,32 +152,84 @@ fn error_map(a: &Image, b: &Image, gain: f64) -> Image {
     out
 }
 
+/// A render of `width × height` at `spp` with `sampler`, `max_depth` bounces, MIS.
 fn options(
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     spp: u32,
     max_depth: u32,
     sampler: SamplerKind,
     seed: u64,
 ) -> RenderOptions {
     RenderOptions {
-        width,
-        height,
-        spp,
         max_depth,
         sampler,
-        scramble: None,
         seed,
-        strategy: LightStrategy::Mis,
-        russian_roulette: None,
+        ..RenderOptions::new(width, height, spp)
     }
 }
 
+/// One row of `antialias.csv` and `cornell-samplers.csv`.
+#[derive(Serialize)]
+struct SamplerRow {
+    sampler: SamplerKind,
+    spp: u32,
+    rmse: f64,
+    relative_mse: f64,
+}
+
+/// Renders and error maps of every sampler against `reference`, as a labelled grid (renders
+/// above, `|error| × gain` below) and CSV rows.
+fn sampler_grid(
+    scene: &mcint::render::Scene,
+    reference: &Image,
+    (spp, max_depth, gain): (u32, u32, f64),
+    seed: u64,
+    title: &str,
+    path: &std::path::Path,
+) -> Result<Vec<SamplerRow>, Box<dyn Error>> {
+    let size = (reference.width, reference.height);
+    println!("{:<11} {:>10} {:>13}", "sampler", "RMSE", "relative MSE");
+    let (mut renders, mut rows) = (Vec::new(), Vec::new());
+    for kind in SamplerKind::ALL {
+        let img = render(scene, &options(size, spp, max_depth, kind, seed), || {})?.image;
+        let (rmse, relative_mse) = (img.rmse(reference)?, img.relative_mse(reference)?);
+        println!("{:<11} {rmse:>10.4e} {relative_mse:>13.4e}", kind.name());
+        rows.push(SamplerRow {
+            sampler: kind,
+            spp,
+            rmse,
+            relative_mse,
+        });
+        renders.push(img);
+    }
+    let errors: Vec<Image> = renders
+        .iter()
+        .map(|r| error_map(r, reference, gain))
+        .collect();
+    let captions: Vec<String> = SamplerKind::ALL
+        .iter()
+        .map(|k| format!("{k}, {spp} spp"))
+        .chain(
+            SamplerKind::ALL
+                .iter()
+                .map(|k| format!("{k}: |error| × {gain}")),
+        )
+        .collect();
+    let panels: Vec<Panel> = renders
+        .iter()
+        .chain(&errors)
+        .zip(&captions)
+        .map(|(image, caption)| Panel { caption, image })
+        .collect();
+    image_grid(path, title, &panels, SamplerKind::ALL.len(), 3)?;
+    Ok(rows)
+}
+
 /// The edge scene at 16 spp with every sampler against its exact coverage: `antialias.png`
-/// (renders above, error maps × 4 below) and `antialias.csv`.
-fn antialiasing(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+/// and `antialias.csv`.
+fn antialiasing(args: &Args) -> Written {
     let e = EdgeScene::default();
-    let scene = render::edge(&e)?;
+    let scene = scenes::edge(&e)?;
     let mut exact = Image::new(e.width, e.height);
     for j in 0..e.height {
         for i in 0..e.width {
@@ -169,97 +237,109 @@ fn antialiasing(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>>
         }
     }
     println!("\nantialiasing: the edge scene (exact pixel coverage known), 16 spp:\n");
-    println!("{:<11} {:>10}", "sampler", "RMSE");
-    let (mut renders, mut errors) = (Vec::new(), Vec::new());
-    let csv_path = args.out.join("antialias.csv");
-    let mut csv = create(&csv_path)?;
-    writeln!(csv, "sampler,spp,rmse")?;
-    for kind in SamplerKind::ALL {
-        let r = render::render(
-            &scene,
-            &options(e.width, e.height, 16, 0, kind, args.seed),
-            || {},
-        )?;
-        let rmse = r.image.rmse(&exact)?;
-        println!("{:<11} {rmse:>10.4e}", kind.name());
-        writeln!(csv, "{},16,{rmse:?}", kind.name())?;
-        errors.push(error_map(&r.image, &exact, 4.0).upscaled(4));
-        renders.push(r.image.upscaled(4));
-    }
-    renders.extend(errors);
-    let path = args.out.join("antialias.png");
-    Image::mosaic(&renders, SamplerKind::ALL.len(), 8).write(&path)?;
-    Ok(vec![path, csv_path])
+    let png = args.out.join("antialias.png");
+    let rows = sampler_grid(
+        &scene,
+        &exact,
+        (16, 0, 4.0),
+        args.seed,
+        "The edge scene, 16 spp per pixel: renders, and their error against the exact coverage",
+        &png,
+    )?;
+    let csv = args.out.join("antialias.csv");
+    super::output::write_csv(&csv, &rows)?;
+    Ok(vec![png, csv])
 }
 
-/// The Cornell box: every sampler at 16 spp against a 1024-spp reference (`cornell-samplers.png`,
-/// renders above, error maps × 8 below), the Neumann-series terms R⁰Le … R³Le and their sum
-/// (`cornell-terms.png`), and a 256² render at 64 spp (`cornell.png`).
-fn cornell(args: &Args, quiet: bool) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let scene = Scene::builtin("cornell")?;
-    let (w, h) = (64, 64);
+/// The Cornell box: every sampler at 16 spp against a 1024-spp reference (`cornell-samplers.png`),
+/// the Neumann-series terms R⁰Le … R³Le and their sum (`cornell-terms.png`), and a 256² render
+/// at 64 spp (`cornell.png`).
+fn cornell(args: &Args, quiet: bool) -> Written {
+    let scene = scenes::cornell()?;
+    let size = (64, 64);
     println!("\nthe Cornell box, 64² at 16 spp against a 1024-spp reference, 7 bounces:\n");
-    let bar = converge::progress_bar(u64::from(h), quiet);
-    let reference = render::render(
+    let bar = super::progress::bar(64, "rows", quiet);
+    let reference_seed = mcint::stream::StreamKey::new(args.seed).child(1).get();
+    let reference = render(
         &scene,
-        &options(w, h, 1024, 7, SamplerKind::Sobol, args.seed ^ 1),
+        &options(size, 1024, 7, SamplerKind::Sobol, reference_seed),
         || bar.inc(1),
     )?
     .image;
     bar.finish_and_clear();
-    println!("{:<11} {:>10} {:>13}", "sampler", "RMSE", "relative MSE");
-    let (mut renders, mut errors) = (Vec::new(), Vec::new());
-    let csv_path = args.out.join("cornell-samplers.csv");
-    let mut csv = create(&csv_path)?;
-    writeln!(csv, "sampler,spp,rmse,relative_mse")?;
-    for kind in SamplerKind::ALL {
-        let img = render::render(&scene, &options(w, h, 16, 7, kind, args.seed), || {})?.image;
-        let (rmse, rel) = (img.rmse(&reference)?, img.relative_mse(&reference)?);
-        println!("{:<11} {rmse:>10.4e} {rel:>13.4e}", kind.name());
-        writeln!(csv, "{},16,{rmse:?},{rel:?}", kind.name())?;
-        errors.push(error_map(&img, &reference, 8.0).upscaled(3));
-        renders.push(img.upscaled(3));
-    }
-    renders.extend(errors);
     let samplers = args.out.join("cornell-samplers.png");
-    Image::mosaic(&renders, SamplerKind::ALL.len(), 8).write(&samplers)?;
-    let r = render::render(
+    let rows = sampler_grid(
         &scene,
-        &options(128, 128, 32, 3, SamplerKind::Sobol, args.seed),
+        &reference,
+        (16, 7, 8.0),
+        args.seed,
+        "The Cornell box, 16 spp, 7 bounces: renders, and their error against 1024 spp",
+        &samplers,
+    )?;
+    let csv = args.out.join("cornell-samplers.csv");
+    super::output::write_csv(&csv, &rows)?;
+    let r = render(
+        &scene,
+        &RenderOptions {
+            terms: true,
+            ..options((128, 128), 32, 3, SamplerKind::Sobol, args.seed)
+        },
         || {},
     )?;
-    let mut strip = r.terms.clone();
-    strip.push(r.image.clone());
-    let terms = args.out.join("cornell-terms.png");
-    Image::mosaic(&strip, strip.len(), 6).write(&terms)?;
+    let terms = r.terms.as_deref().unwrap_or_default();
+    let captions = [
+        "R⁰Le: the emitters",
+        "R¹Le: direct light",
+        "R²Le: one bounce",
+        "R³Le: two bounces",
+        "their sum",
+    ];
+    let panels: Vec<Panel> = terms
+        .iter()
+        .chain([&r.image])
+        .zip(captions)
+        .map(|(image, caption)| Panel { caption, image })
+        .collect();
+    let terms_png = args.out.join("cornell-terms.png");
+    image_grid(
+        &terms_png,
+        "The Neumann series of the Cornell box, term by term (128², 32 spp)",
+        &panels,
+        panels.len(),
+        2,
+    )?;
     println!(
         "\nNeumann series at 128², 32 spp: R⁰Le (emitters), R¹Le (direct light and shadows), R²Le, R³Le, and their sum → cornell-terms.png"
     );
-    let bar = converge::progress_bar(256, quiet);
-    let full = render::render(
+    let bar = super::progress::bar(256, "rows", quiet);
+    let full = render(
         &scene,
-        &options(256, 256, 64, 7, SamplerKind::Sobol, args.seed),
+        &options((256, 256), 64, 7, SamplerKind::Sobol, args.seed),
         || bar.inc(1),
     )?;
     bar.finish_and_clear();
     let m = full.image.mean();
     println!(
-        "cornell.png: 256², 64 spp, 7 bounces, mean pixel ({:.4}, {:.4}, {:.4}); Mitsuba 3: (0.2400, 0.1410, 0.0599)",
+        "cornell.png: 256², 64 spp, 7 bounces, mean pixel ({:.4}, {:.4}, {:.4}); Mitsuba 3: (0.2402, 0.1411, 0.0600)",
         m.x, m.y, m.z
     );
     let png = args.out.join("cornell.png");
     full.image.write(&png)?;
-    Ok(vec![samplers, csv_path, terms, png])
+    Ok(vec![samplers, csv, terms_png, png])
+}
+
+/// One row of `irradiance.csv`.
+#[derive(Serialize)]
+struct IrradianceRow {
+    strategy: String,
+    estimate: f64,
+    std_error: f64,
+    exact: Option<f64>,
 }
 
 /// Irradiance from a small bright disk by every strategy: `irradiance.csv`.
-fn irradiance_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let light = Light::Disk {
-        center: DVec3::new(0.0, 0.0, 1.0),
-        normal: -DVec3::Z,
-        radius: 0.1,
-        radiance: 50.0,
-    };
+fn irradiance_table(args: &Args) -> Written {
+    let light = Light::disk(DVec3::Z, -DVec3::Z, 0.1, DVec3::splat(50.0))?;
     println!(
         "\nirradiance from a disk (r = 0.1, h = 1, L = 50) seen on-axis, 2^14 Sobol points × 16:\n"
     );
@@ -267,38 +347,40 @@ fn irradiance_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Err
         "{:<10} {:>12} {:>11} {:>12}",
         "strategy", "estimate", "std error", "exact"
     );
-    let path = args.out.join("irradiance.csv");
-    let mut csv = create(&path)?;
-    writeln!(csv, "strategy,estimate,std_error,exact")?;
-    for name in Strategy::NAMES {
-        let strategy: Strategy = name.parse()?;
-        let e = Irradiance::new(light, DVec3::ZERO, DVec3::Z, strategy)?;
+    let mut rows = Vec::new();
+    for strategy in IrradianceStrategy::ALL {
+        let problem = IrradianceProblem {
+            light,
+            point: DVec3::ZERO,
+            normal: DVec3::Z,
+            strategy,
+        };
         let r = Integrator::new(SamplerKind::Sobol, 1 << 14)
             .seed(args.seed)
-            .run(&e)?
+            .run(&problem.estimator()?)?
             .remove(0)
             .estimate;
-        let exact = e.exact().unwrap_or(f64::NAN);
+        let exact = problem.exact();
         println!(
-            "{name:<10} {:>12.8} {:>11.3e} {exact:>12.8}",
-            r.mean, r.std_error
+            "{strategy:<10} {:>12.8} {:>11.3e} {:>12.8}",
+            r.mean,
+            r.std_error,
+            exact.unwrap_or(f64::NAN)
         );
-        writeln!(csv, "{name},{:?},{:?},{exact:?}", r.mean, r.std_error)?;
+        rows.push(IrradianceRow {
+            strategy: strategy.to_string(),
+            estimate: r.mean,
+            std_error: r.std_error,
+            exact,
+        });
     }
+    let path = args.out.join("irradiance.csv");
+    super::output::write_csv(&path, &rows)?;
     Ok(vec![path])
 }
 
-fn create(path: &Path) -> Result<fs::File, String> {
-    fs::File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))
-}
-
-/// Optional numbers as CSV cells (empty when absent).
-fn cell(x: Option<f64>) -> String {
-    x.map_or(String::new(), |v| format!("{v:?}"))
-}
-
 /// π with every sampler: `pi.csv` and `pi.json`.
-fn pi_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+fn pi_table(args: &Args) -> Written {
     println!(
         "π from N = 2^20 points of the unit square (seed {}):\n",
         args.seed
@@ -309,12 +391,17 @@ fn pi_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     );
     let mut rows: Vec<Report> = Vec::new();
     for kind in SamplerKind::ALL {
-        let sampler = SamplerArgs {
-            sampler: kind,
-            seed: args.seed,
-            scramble: None,
+        let estimate = EstimateArgs::<PI_SAMPLES> {
+            samples: PI_SAMPLES,
+            design: SamplerArgs {
+                sampler: kind,
+                seed: args.seed,
+                scramble: None,
+            },
+            replicates: None,
+            output: JsonArg { json: false },
         };
-        let r = report(&sampler, PI_SAMPLES, None)?;
+        let r = super::pi::report(&estimate)?;
         println!(
             "{:<11} {:>14.10} {:>11.3e} {:>11.3e} {:>9.4}",
             r.sampler,
@@ -329,36 +416,29 @@ fn pi_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
         "\n(uniform: one design, Bernoulli std error; the others: 16 independent randomizations of\n 2^20 points each, std error of their mean from the spread of the 16.)"
     );
     let csv_path = args.out.join("pi.csv");
-    let mut csv = create(&csv_path)?;
-    writeln!(
-        csv,
-        "sampler,samples,replicates,seed,estimate,std_error,ci_low,ci_high,exact,abs_error,elapsed_s"
-    )?;
-    for r in &rows {
-        writeln!(
-            csv,
-            "{},{},{},{},{:?},{},{},{},{},{},{:?}",
-            r.sampler,
-            r.samples,
-            r.replicates,
-            r.seed,
-            r.estimate,
-            cell(r.std_error),
-            cell(r.ci_low),
-            cell(r.ci_high),
-            cell(r.exact),
-            cell(r.abs_error),
-            r.elapsed_s
-        )?;
-    }
+    super::output::write_csv(&csv_path, &rows)?;
     let json_path = args.out.join("pi.json");
-    fs::write(&json_path, serde_json::to_string_pretty(&rows)? + "\n")
-        .map_err(|e| format!("cannot write {}: {e}", json_path.display()))?;
+    let json = serde_json::to_string_pretty(&rows)? + "\n";
+    mcint::io::write_atomic(&json_path, |w| w.write_all(json.as_bytes()))?;
     Ok(vec![csv_path, json_path])
 }
 
+/// One row of `peak.csv`.
+#[derive(Serialize)]
+struct PeakRow {
+    sampler: SamplerKind,
+    method: &'static str,
+    samples: u64,
+    replicates: u32,
+    estimate: f64,
+    std_error: f64,
+    rel_error: f64,
+    covers: bool,
+    exact: f64,
+}
+
 /// The 8-D Gaussian peak, plain and importance-sampled: `peak.csv`.
-fn peak_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+fn peak_table(args: &Args) -> Written {
     let dim = 8;
     let exact = gaussian_peak_exact(dim);
     println!(
@@ -372,41 +452,40 @@ fn peak_table(args: &Args) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     let proposal = gaussian_peak_proposal(dim, 1.2)?;
     let methods: [(&str, &dyn Proposal); 2] =
         [("plain", &cube), ("IS truncated normal", &proposal)];
-    let path = args.out.join("peak.csv");
-    let mut csv = create(&path)?;
-    writeln!(
-        csv,
-        "sampler,method,samples,replicates,estimate,std_error,rel_error,covers,exact"
-    )?;
-    for kind in [SamplerKind::Uniform, SamplerKind::Sobol] {
+    let mut rows = Vec::new();
+    for sampler in [SamplerKind::Uniform, SamplerKind::Sobol] {
         for (method, p) in methods {
-            let r: Integral = Integrator::new(kind, 1 << 16)
+            let r: Integral = Integrator::new(sampler, 1 << 16)
                 .replicates(8)
                 .seed(args.seed)
                 .integrate(gaussian_peak, p)?;
             let e = r.estimate;
             let (lo, hi) = e.interval(0.95);
             let covers = lo <= exact && exact <= hi;
-            let rel = (e.mean / exact - 1.0).abs();
+            let rel_error = (e.mean / exact - 1.0).abs();
             println!(
                 "{:<11} {:<22} {:>12.8} {:>11.3e} {:>10.2e} {:>7}",
-                kind.name(),
+                sampler.name(),
                 method,
                 e.mean,
                 e.std_error,
-                rel,
+                rel_error,
                 if covers { "yes" } else { "no" }
             );
-            writeln!(
-                csv,
-                "{},{method},{},{},{:?},{:?},{rel:?},{covers},{exact:?}",
-                kind.name(),
-                r.samples,
-                r.replicates,
-                e.mean,
-                e.std_error
-            )?;
+            rows.push(PeakRow {
+                sampler,
+                method,
+                samples: r.samples,
+                replicates: r.replicates,
+                estimate: e.mean,
+                std_error: e.std_error,
+                rel_error,
+                covers,
+                exact,
+            });
         }
     }
+    let path = args.out.join("peak.csv");
+    super::output::write_csv(&path, &rows)?;
     Ok(vec![path])
 }

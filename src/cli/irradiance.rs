@@ -1,10 +1,12 @@
 //! `mcint irradiance`: E(p, n) = ∫ L cos θ dω for one light, by a chosen strategy.
 
+use super::CliResult;
+use super::args::EstimateArgs;
 use super::report::Report;
-use super::{CliResult, SamplerArgs};
 use glam::DVec3;
-use mcint::experiment::irradiance::{Irradiance, Strategy};
-use mcint::light::Light;
+use mcint::experiment::irradiance::IrradianceProblem;
+use mcint::light::{Light, LightError};
+use mcint::render::{IrradianceError, IrradianceStrategy};
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -33,7 +35,7 @@ fn vector(s: &str) -> Result<DVec3, String> {
 
 /// The light, the receiver and the strategy: what defines an irradiance problem.
 #[derive(Debug, clap::Args)]
-pub struct ProblemArgs {
+pub struct IrradianceArgs {
     /// The light: sky, disk, sphere or quad.
     #[arg(long, value_enum, default_value = "disk")]
     light: LightKind,
@@ -69,76 +71,104 @@ pub struct ProblemArgs {
     normal: DVec3,
     /// uniform, cosine, light, mis (balance heuristic) or mis-power (power heuristic, β = 2).
     #[arg(long, default_value = "mis", value_name = "NAME")]
-    strategy: Strategy,
+    strategy: IrradianceStrategy,
 }
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     #[command(flatten)]
-    problem: ProblemArgs,
-    /// Points per replicate.
-    #[arg(long, default_value_t = 1 << 16, value_name = "N")]
-    samples: u64,
+    problem: IrradianceArgs,
     #[command(flatten)]
-    sampler: SamplerArgs,
-    /// Independent randomizations (default 1 for uniform, 16 for the other samplers).
-    #[arg(long, value_name = "R")]
-    replicates: Option<u32>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    json: bool,
+    estimate: EstimateArgs<{ 1 << 16 }>,
 }
 
-impl ProblemArgs {
-    /// The irradiance estimator these options describe.
-    pub fn estimator(&self) -> Result<Irradiance, String> {
-        Irradiance::new(self.light(), self.point, self.normal, self.strategy)
-    }
-
-    /// Whether the incident radiance is smooth (the sky) or has edges (area lights).
-    pub fn smooth(&self) -> bool {
-        matches!(self.light, LightKind::Sky)
-    }
-
-    fn light(&self) -> Light {
-        let radiance = self.radiance;
+impl IrradianceArgs {
+    /// The flags `--light` uses (the others are refused when given).
+    pub fn light_flags(&self) -> &'static [&'static str] {
         match self.light {
-            LightKind::Sky => Light::Sky {
-                radiance,
-                power: self.power,
-            },
-            LightKind::Disk => Light::Disk {
-                center: self.center.unwrap_or(DVec3::Z),
-                normal: self.light_normal,
-                radius: self.radius,
-                radiance,
-            },
-            LightKind::Sphere => Light::Sphere {
-                center: self.center.unwrap_or(2.0 * DVec3::Z),
-                radius: self.radius,
-                radiance,
-            },
-            LightKind::Quad => Light::Quad {
-                corner: self.corner,
-                edge1: self.edge1,
-                edge2: self.edge2,
-                radiance,
-            },
+            LightKind::Sky => &["radiance", "power"],
+            LightKind::Disk => &["radiance", "center", "radius", "light_normal"],
+            LightKind::Sphere => &["radiance", "center", "radius"],
+            LightKind::Quad => &["radiance", "corner", "edge1", "edge2"],
         }
     }
+
+    /// Refuses options of other lights given on the command line (`given`: clap's ids).
+    pub fn refuse_other_lights(&self, given: &[String]) -> Result<(), String> {
+        const LIGHT_FLAGS: [&str; 8] = [
+            "radiance",
+            "power",
+            "center",
+            "radius",
+            "light_normal",
+            "corner",
+            "edge1",
+            "edge2",
+        ];
+        match given.iter().find(|g| {
+            LIGHT_FLAGS.contains(&g.as_str()) && !self.light_flags().contains(&g.as_str())
+        }) {
+            Some(flag) => Err(format!(
+                "--{} does not apply to this --light",
+                flag.replace('_', "-")
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// The problem these options describe; errors name the flags to change.
+    pub fn problem(&self) -> Result<IrradianceProblem, String> {
+        let radiance = DVec3::splat(self.radiance);
+        let shape_flags = match self.light {
+            LightKind::Sky => "--power",
+            LightKind::Disk => "--center, --radius and --light-normal",
+            LightKind::Sphere => "--center and --radius",
+            LightKind::Quad => "--corner, --edge1 and --edge2",
+        };
+        let light = match self.light {
+            LightKind::Sky => Light::sky(radiance, self.power),
+            LightKind::Disk => Light::disk(
+                self.center.unwrap_or(DVec3::Z),
+                self.light_normal,
+                self.radius,
+                radiance,
+            ),
+            LightKind::Sphere => {
+                Light::sphere(self.center.unwrap_or(2.0 * DVec3::Z), self.radius, radiance)
+            }
+            LightKind::Quad => Light::quad(self.corner, self.edge1, self.edge2, radiance),
+        }
+        .map_err(|e| match e {
+            LightError::Radiance(_) => format!("--radiance: {e}"),
+            _ => format!("{shape_flags}: {e}"),
+        })?;
+        let problem = IrradianceProblem {
+            light,
+            point: self.point,
+            normal: self.normal,
+            strategy: self.strategy,
+        };
+        problem.estimator().map_err(|e| match e {
+            IrradianceError::Normal(_) => format!("--normal: {e}"),
+            _ => format!("--point: {e}"),
+        })?;
+        Ok(problem)
+    }
 }
 
-pub fn run(args: Args) -> CliResult {
+pub fn run(args: Args, given: &[String]) -> CliResult {
     let start = Instant::now();
-    let estimator = args.problem.estimator()?;
-    let integrator = args.sampler.integrator(args.samples, args.replicates);
-    let r = integrator.run(&estimator)?.remove(0);
+    args.problem.refuse_other_lights(given)?;
+    let problem = args.problem.problem()?;
+    let estimator = problem.estimator()?;
+    let r = args.estimate.integrator().run(&estimator)?.remove(0);
+    let design = &args.estimate.design;
     let report = Report::new(
         &r,
-        args.sampler.sampler.name(),
-        args.sampler.seed,
-        estimator.exact(),
+        design.sampler.name(),
+        design.seed,
+        problem.exact(),
         super::seconds(start),
     );
-    Ok(report.print(args.json)?)
+    Ok(report.print(args.estimate.output.json)?)
 }

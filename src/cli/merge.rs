@@ -1,8 +1,9 @@
 //! `mcint merge`: combine independent partial runs of `mcint integrate`.
 
 use super::CliResult;
-use super::integrate::{STATE_FORMAT, State};
+use super::args::JsonArg;
 use super::report::Report;
+use mcint::experiment::state::{IntegralState, merge};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,9 +13,8 @@ pub struct Args {
     /// State files written by `mcint integrate --state-out`.
     #[arg(required = true, num_args = 2.., value_name = "PART")]
     parts: Vec<PathBuf>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: JsonArg,
 }
 
 #[derive(Debug, Serialize)]
@@ -25,73 +25,32 @@ struct Merged {
     parts: usize,
 }
 
-fn read(path: &PathBuf) -> Result<State, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let state: State = serde_json::from_str(&text).map_err(|e| {
-        format!(
-            "{} is not an mcint state file ({e}); write one with `mcint integrate --state-out`",
-            path.display()
-        )
-    })?;
-    if state.format != STATE_FORMAT {
-        return Err(format!(
-            "{} has format '{}', expected '{STATE_FORMAT}'",
-            path.display(),
-            state.format
-        ));
-    }
-    Ok(state)
-}
-
 pub fn run(args: Args) -> CliResult {
     let start = Instant::now();
-    let states = args.parts.iter().map(read).collect::<Result<Vec<_>, _>>()?;
-    let first = &states[0];
-    let mut seeds = vec![first.seed];
-    let mut total = first.integral;
-    for (path, s) in args.parts.iter().zip(&states).skip(1) {
-        if let Some(field) = first.problem.differs_in(&s.problem) {
-            return Err(format!(
-                "{} has a different {field} from {}; only runs of the same function, parameters and sampler merge",
-                path.display(),
-                args.parts[0].display()
-            )
-            .into());
-        }
-        if seeds.contains(&s.seed) {
-            return Err(format!(
-                "{} reuses seed {}: parts with the same seed share their random streams and are not independent; rerun it with another --seed",
-                path.display(), s.seed
-            )
-            .into());
-        }
-        total = total.merge(&s.integral).ok_or_else(|| {
-            format!(
-                "{} cannot merge with the others: deterministic designs have no error to combine, and replicated parts need the same --samples",
-                path.display()
-            )
-        })?;
-        seeds.push(s.seed);
-    }
-    let mut report = Report::new(
-        &total,
+    let states = args
+        .parts
+        .iter()
+        .map(|p| Ok((p.clone(), IntegralState::read(p)?)))
+        .collect::<Result<Vec<_>, mcint::experiment::state::StateError>>()?;
+    let merged = merge(&states)?;
+    let first = &states[0].1;
+    let report = Report::new(
+        &merged.integral,
         first.problem.sampler.name(),
         first.seed,
         first.exact,
         super::seconds(start),
     );
-    report.seed = first.seed;
-    let merged = Merged {
+    let out = Merged {
         report,
         parts: states.len(),
-        seeds,
+        seeds: merged.seeds,
     };
-    if args.json {
-        println!("{}", serde_json::to_string(&merged)?);
+    if args.output.json {
+        println!("{}", serde_json::to_string(&out)?);
     } else {
-        merged.report.print(false)?;
-        println!("parts      {} (seeds {:?})", merged.parts, merged.seeds);
+        out.report.print(false)?;
+        println!("parts      {} (seeds {:?})", out.parts, out.seeds);
     }
     Ok(())
 }

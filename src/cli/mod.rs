@@ -1,21 +1,24 @@
-//! Argument definitions and dispatch.
+//! Argument definitions and dispatch: each subcommand parses its options, calls the library
+//! and prints; the work itself lives in `mcint::*`.
 
+mod args;
 mod bench;
 mod converge;
 mod demo;
+mod figures;
 mod integrate;
 mod irradiance;
 mod merge;
+mod output;
 mod pi;
 mod points;
 mod problem;
+mod progress;
 mod render;
 mod report;
 mod variance;
 
 use clap::{Parser, Subcommand};
-use mcint::estimate::Integrator;
-use mcint::sampler::{SamplerKind, Scramble};
 use std::error::Error;
 use std::process::ExitCode;
 
@@ -60,66 +63,63 @@ enum Command {
     Bench(bench::Args),
 }
 
-/// The sampler options shared by every subcommand that draws points.
-#[derive(Debug, clap::Args)]
-struct SamplerArgs {
-    /// Sampler: uniform, stratified, lhs, sobol or halton.
-    #[arg(long, default_value = "sobol", value_name = "NAME")]
-    sampler: SamplerKind,
-    /// Seed of every random choice.
-    #[arg(long, default_value_t = 0, value_name = "S")]
-    seed: u64,
-    /// Randomization of sobol/halton: none, owen (sobol, default) or permute (halton, default).
-    #[arg(long, value_name = "NAME")]
-    scramble: Option<Scramble>,
+/// The most worker threads accepted, per core: more only adds scheduling overhead.
+const THREADS_PER_CORE: usize = 8;
+
+/// Parses the command line: the arguments, and the ids of the subcommand's options that were
+/// given on it (not defaulted), so that options which do not apply can be refused.
+pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = Cli::command().try_get_matches()?;
+    let cli = Cli::from_arg_matches(&matches)?;
+    let given = matches
+        .subcommand()
+        .map(|(_, sub)| {
+            sub.ids()
+                .filter(|id| {
+                    sub.value_source(id.as_str()) == Some(clap::parser::ValueSource::CommandLine)
+                })
+                .map(|id| id.as_str().to_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    Ok((cli, given))
 }
 
-impl SamplerArgs {
-    fn build(&self, dim: usize, n: u64) -> Result<mcint::sampler::AnySampler, Box<dyn Error>> {
-        let scramble = self.scramble.or(self.sampler.default_scramble());
-        Ok(self.sampler.build_scrambled(dim, n, self.seed, scramble)?)
-    }
-
-    /// The integrator for this design with `samples` points per replicate.
-    fn integrator(&self, samples: u64, replicates: Option<u32>) -> Integrator {
-        let mut i = Integrator::new(self.sampler, samples).seed(self.seed);
-        if let Some(s) = self.scramble {
-            i = i.scramble(s);
-        }
-        if let Some(r) = replicates {
-            i = i.replicates(r);
-        }
-        i
-    }
-}
-
-/// Runs the parsed command line.
-pub fn run(cli: Cli) -> CliResult {
+/// Runs the parsed command line; `given` as [`parse`] returns it.
+pub fn run(cli: Cli, given: &[String]) -> CliResult {
     if let Some(t) = cli.threads {
-        if t == 0 {
-            return Err("--threads must be at least 1 (or leave it out to use every core)".into());
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let max = THREADS_PER_CORE * cores;
+        if t == 0 || t > max {
+            return Err(format!(
+                "--threads must be between 1 and {max} ({THREADS_PER_CORE} per core on this machine's {cores}), got {t}; leave it out to use every core"
+            )
+            .into());
         }
         rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build_global()?;
     }
+    let quiet = cli.quiet;
     match cli.command {
         Command::Points(a) => points::run(a),
         Command::Pi(a) => pi::run(a),
         Command::Integrate(a) => integrate::run(a),
         Command::Merge(a) => merge::run(a),
-        Command::Irradiance(a) => irradiance::run(a),
-        Command::Converge(a) => converge::run(a, cli.quiet),
-        Command::Variance(a) => variance::run(a),
-        Command::Render(a) => render::run(a, cli.quiet),
-        Command::Demo(a) => demo::run(a, cli.quiet),
-        Command::Bench(a) => bench::run(a, cli.quiet),
+        Command::Irradiance(a) => irradiance::run(a, given),
+        Command::Converge(a) => converge::run(a, given, quiet),
+        Command::Variance(a) => variance::run(a, given),
+        Command::Render(a) => render::run(a, quiet),
+        Command::Demo(a) => demo::run(a, quiet),
+        Command::Bench(a) => bench::run(a, quiet),
     }
 }
 
-/// Prints a clap error: help and version as clap renders them, anything else on one line.
+/// Prints a clap error: help and version as clap renders them, anything else on one line that
+/// names what is missing or wrong and points to the subcommand's `--help`.
 pub fn report_parse_error(e: clap::Error) -> ExitCode {
-    use clap::error::ErrorKind;
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
     match e.kind() {
         ErrorKind::DisplayHelp
         | ErrorKind::DisplayVersion
@@ -135,13 +135,29 @@ pub fn report_parse_error(e: clap::Error) -> ExitCode {
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("invalid arguments");
             let first = first.strip_prefix("error: ").unwrap_or(first);
+            let mut message = first.trim_end_matches(':').to_owned();
+            if let Some(ContextValue::Strings(missing)) = e.get(ContextKind::InvalidArg) {
+                if e.kind() == ErrorKind::MissingRequiredArgument {
+                    message = format!("missing required arguments: {}", missing.join(", "));
+                }
+            }
             // clap puts the list of valid values for an enum on a later line; keep it.
-            let valid = text
+            if let Some(valid) = text
                 .lines()
                 .find_map(|l| l.trim().strip_prefix("[possible values: "))
-                .map(|v| format!("; possible values: {}", v.trim_end_matches(']')))
-                .unwrap_or_default();
-            eprintln!("error: {first}{valid} (see mcint --help)");
+            {
+                message.push_str(&format!(
+                    "; possible values: {}",
+                    valid.trim_end_matches(']')
+                ));
+            }
+            let usage = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("Usage: mcint "))
+                .and_then(|u| u.split_whitespace().next())
+                .filter(|c| !c.starts_with('[') && !c.starts_with('-'))
+                .map_or("mcint --help".to_owned(), |c| format!("mcint {c} --help"));
+            eprintln!("error: {message} (see {usage})");
             ExitCode::from(2)
         }
     }

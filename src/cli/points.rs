@@ -1,6 +1,7 @@
 //! `mcint points`: stream a point set to stdout.
 
-use super::{CliResult, SamplerArgs};
+use super::CliResult;
+use super::args::SamplerArgs;
 use mcint::sampler::Sampler;
 use std::io::{self, BufWriter, Write};
 
@@ -25,8 +26,8 @@ pub struct Args {
     format: Format,
 }
 
-/// Points per buffer fill: memory stays constant in N.
-const BLOCK: u64 = 1024;
+/// Coordinates per buffer fill (at least one point): memory stays constant in N and small in d.
+const BLOCK: usize = 1 << 14;
 
 pub fn run(args: Args) -> CliResult {
     let sampler = args.sampler.build(args.dim, args.samples)?;
@@ -41,7 +42,8 @@ pub fn run(args: Args) -> CliResult {
 fn write_points(sampler: &impl Sampler, format: Format, out: impl Write) -> io::Result<()> {
     let mut w = BufWriter::with_capacity(1 << 16, out);
     let (d, n) = (sampler.dim(), sampler.num_points());
-    let mut buf = vec![0.0; d * BLOCK as usize];
+    let block = (BLOCK / d).max(1) as u64;
+    let mut buf = vec![0.0; d * block as usize];
     let (open, sep, close, row_open, row_close) = match format {
         Format::Csv => ("", "", "", "", "\n"),
         Format::Json => ("[", ",\n", "]\n", "[", "]"),
@@ -49,7 +51,7 @@ fn write_points(sampler: &impl Sampler, format: Format, out: impl Write) -> io::
     w.write_all(open.as_bytes())?;
     let mut start = 0;
     while start < n {
-        let m = BLOCK.min(n - start);
+        let m = block.min(n - start);
         let pts = &mut buf[..d * m as usize];
         sampler.fill(start, pts);
         for (k, p) in pts.chunks_exact(d).enumerate() {

@@ -1,136 +1,98 @@
-//! The problems of `converge` and `variance`: π, a test function, an edge-scene pixel or an
-//! irradiance configuration.
+//! The problem options of `converge` and `variance`: which problem, and its parameters.
 
-use super::irradiance::ProblemArgs as IrradianceArgs;
-use mcint::estimate::{FnIntegrand, Integrator, PointEstimator};
-use mcint::experiment::edge::EdgeScene;
-use mcint::experiment::functions::{Family, TestFunction};
-use mcint::experiment::pi::PiIndicator;
-use mcint::sampler::SamplerKind;
-use std::error::Error;
+use super::args::FunctionArgs;
+use super::irradiance::IrradianceArgs;
+use mcint::experiment::problem::{DEFAULT_PIXEL, Problem, ProblemKind, ProblemSpec};
 
-/// Problem selection and options (also parseable on its own, as the demo does).
-#[derive(Debug, clap::Parser)]
+/// `I,J` as a pixel.
+fn pixel(s: &str) -> Result<[u32; 2], String> {
+    let bad = || format!("expected a pixel I,J of two whole numbers, got '{s}'");
+    match s.split(',').map(str::trim).collect::<Vec<_>>()[..] {
+        [i, j] => Ok([i.parse().map_err(|_| bad())?, j.parse().map_err(|_| bad())?]),
+        _ => Err(bad()),
+    }
+}
+
+/// Problem selection and options.
+#[derive(Debug, clap::Args)]
 pub struct ProblemArgs {
     /// pi, pixel, irradiance, or a test function: oscillatory, product-peak, corner-peak,
     /// gaussian, continuous, discontinuous, keister.
     #[arg(long, default_value = "pi", value_name = "NAME")]
-    problem: String,
-    /// Test functions: the dimension.
-    #[arg(long, default_value_t = 2, value_name = "D")]
-    dim: usize,
-    /// Test functions: a, one value or D values (default: the family's).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    a: Vec<f64>,
-    /// Test functions: u, one value or D values (default 0.5).
-    #[arg(long, value_delimiter = ',', value_name = "U")]
-    u: Vec<f64>,
-    /// Pixel: which pixel of the 64 × 64 edge scene (default: one across the triangle's long edge).
-    #[arg(long, value_delimiter = ',', num_args = 2, value_name = "I,J")]
-    pixel: Vec<u32>,
+    pub problem: ProblemKind,
     #[command(flatten)]
-    irradiance: IrradianceArgs,
+    pub function: FunctionArgs,
+    /// Pixel: which pixel of the 64 × 64 edge scene [default: 21,20, across the triangle's long
+    /// edge].
+    #[arg(long, value_parser = pixel, value_name = "I,J")]
+    pub pixel: Option<[u32; 2]>,
+    #[command(flatten)]
+    pub irradiance: IrradianceArgs,
 }
 
-/// A resolved problem.
-pub struct Problem {
-    /// A name for titles and tables.
-    pub name: String,
-    /// The integrand.
-    pub estimator: Box<dyn PointEstimator>,
-    /// The exact value, or a high-sample reference.
-    pub exact: f64,
-    /// Whether the exact value is a closed form (false: a reference estimate).
-    pub closed_form: bool,
-    /// Whether the integrand is smooth (for the theoretical rates).
-    pub smooth: bool,
-}
-
-/// The default pixel: it straddles the triangle's long edge.
-const DEFAULT_PIXEL: [u32; 2] = [21, 20];
+/// The options that belong to a problem kind (clap's argument ids).
+const FUNCTION_FLAGS: [&str; 3] = ["dim", "a", "u"];
+/// The irradiance options shared by every light.
+const RECEIVER_FLAGS: [&str; 4] = ["light", "point", "normal", "strategy"];
+/// Every problem-specific option.
+const ALL_FLAGS: [&str; 16] = [
+    "dim",
+    "a",
+    "u",
+    "pixel",
+    "light",
+    "point",
+    "normal",
+    "strategy",
+    "radiance",
+    "power",
+    "center",
+    "radius",
+    "light_normal",
+    "corner",
+    "edge1",
+    "edge2",
+];
 
 impl ProblemArgs {
-    /// The problem these options describe.
-    pub fn resolve(&self) -> Result<Problem, Box<dyn Error>> {
-        let (name, estimator, exact, smooth): (String, Box<dyn PointEstimator>, Option<f64>, bool) =
-            match self.problem.as_str() {
-                "pi" => (
-                    "π (quarter disk)".into(),
-                    Box::new(PiIndicator),
-                    Some(std::f64::consts::PI),
-                    false,
-                ),
-                "pixel" => {
-                    let [i, j] = match self.pixel[..] {
-                        [i, j] => [i, j],
-                        _ => DEFAULT_PIXEL,
-                    };
-                    let scene = EdgeScene::default();
-                    if i >= scene.width || j >= scene.height {
-                        return Err(format!(
-                            "--pixel {i},{j} is outside the {}×{} edge scene",
-                            scene.width, scene.height
-                        )
-                        .into());
-                    }
-                    let pixel = scene.pixel(i, j);
-                    (
-                        format!("edge-scene pixel ({i}, {j})"),
-                        Box::new(pixel),
-                        Some(pixel.exact()),
-                        false,
-                    )
-                }
-                "irradiance" => {
-                    let e = self.irradiance.estimator()?;
-                    (
-                        "irradiance".into(),
-                        Box::new(e),
-                        e.exact(),
-                        self.irradiance.smooth(),
-                    )
-                }
-                name => {
-                    let family: Family = name.parse().map_err(|_| {
-                        format!(
-                            "unknown problem '{name}'; expected pi, pixel, irradiance or one of {}",
-                            Family::ALL.map(Family::name).join(", ")
-                        )
-                    })?;
-                    let f = TestFunction::new(family, self.dim, &self.a, &self.u)?;
-                    let exact = f.exact();
-                    let dim = self.dim;
-                    (
-                        format!("{family} in {dim}-D"),
-                        Box::new(FnIntegrand::new(dim, move |x: &[f64]| f.eval(x))),
-                        exact,
-                        family != Family::Discontinuous,
-                    )
-                }
-            };
-        let (exact, closed_form) = match exact {
-            Some(x) => (x, true),
-            None => (reference(estimator.as_ref())?, false),
+    /// The problem these options describe. `given` holds the options given on the command line:
+    /// one that does not apply to the chosen problem (or light) is refused rather than ignored.
+    pub fn resolve(&self, given: &[String]) -> Result<Problem, Box<dyn std::error::Error>> {
+        let applies: Vec<&str> = match self.problem {
+            ProblemKind::Pi => vec![],
+            ProblemKind::Pixel => vec!["pixel"],
+            ProblemKind::Irradiance => RECEIVER_FLAGS
+                .iter()
+                .chain(self.irradiance.light_flags())
+                .copied()
+                .collect(),
+            ProblemKind::Function(_) => FUNCTION_FLAGS.to_vec(),
         };
-        Ok(Problem {
-            name,
-            estimator,
-            exact,
-            closed_form,
-            smooth,
-        })
+        if let Some(flag) = given
+            .iter()
+            .find(|g| ALL_FLAGS.contains(&g.as_str()) && !applies.contains(&g.as_str()))
+        {
+            return Err(format!(
+                "--{} does not apply to --problem {}{}",
+                flag.replace('_', "-"),
+                self.problem.name(),
+                if self.problem == ProblemKind::Irradiance {
+                    " with this --light"
+                } else {
+                    ""
+                }
+            )
+            .into());
+        }
+        let spec = match self.problem {
+            ProblemKind::Pi => ProblemSpec::Pi,
+            ProblemKind::Pixel => {
+                let [i, j] = self.pixel.unwrap_or(DEFAULT_PIXEL);
+                ProblemSpec::Pixel { i, j }
+            }
+            ProblemKind::Irradiance => ProblemSpec::Irradiance(self.irradiance.problem()?),
+            ProblemKind::Function(family) => ProblemSpec::Function(self.function.function(family)?),
+        };
+        Ok(spec.resolve()?)
     }
-}
-
-/// A high-sample reference: 2^20 scrambled Sobol points × 16 randomizations.
-fn reference(est: &dyn PointEstimator) -> Result<f64, Box<dyn Error>> {
-    let r = Integrator::new(SamplerKind::Sobol, 1 << 20)
-        .seed(0x5eed)
-        .run(est)?;
-    Ok(r[0].estimate.mean)
 }

@@ -1,9 +1,9 @@
 //! `mcint render`: the path tracer on a built-in scene or a TOML file.
 
 use super::CliResult;
-use super::converge::progress_bar;
-use mcint::render::{Image, LightStrategy, RenderOptions, Scene, render};
-use mcint::sampler::{SamplerKind, Scramble};
+use super::args::{JsonArg, SamplerArgs};
+use mcint::experiment::scenes;
+use mcint::render::{Image, LightStrategy, RenderOptions, check_image_path, render};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -22,12 +22,8 @@ pub struct Args {
     /// Samples per pixel.
     #[arg(long, default_value_t = 16, value_name = "S")]
     spp: u32,
-    /// Sampler for every 2-D pair of dimensions.
-    #[arg(long, default_value = "sobol", value_name = "NAME")]
-    sampler: SamplerKind,
-    /// Randomization of sobol/halton.
-    #[arg(long, value_name = "NAME")]
-    scramble: Option<Scramble>,
+    #[command(flatten)]
+    design: SamplerArgs,
     /// Bounces: 0 shows emitters only, 1 adds direct light and shadows, …
     #[arg(long, default_value_t = 7, value_name = "K")]
     max_depth: u32,
@@ -50,12 +46,8 @@ pub struct Args {
     /// A reference .pfm to report RMSE and relative MSE against.
     #[arg(long, value_name = "FILE")]
     reference: Option<PathBuf>,
-    /// Seed of every random choice.
-    #[arg(long, default_value_t = 0, value_name = "S")]
-    seed: u64,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: JsonArg,
 }
 
 #[derive(Debug, Serialize)]
@@ -89,35 +81,71 @@ fn term_path(path: &Path, k: usize) -> PathBuf {
 }
 
 pub fn run(args: Args, quiet: bool) -> CliResult {
-    let scene = Scene::load(&args.scene)?;
+    let scene = scenes::load(&args.scene)?;
     let opts = RenderOptions {
         width: args.width.unwrap_or(scene.settings.width),
         height: args.height.unwrap_or(scene.settings.height),
         spp: args.spp,
         max_depth: args.max_depth,
-        sampler: args.sampler,
-        scramble: args.scramble,
-        seed: args.seed,
+        sampler: args.design.sampler,
+        scramble: args.design.scramble,
+        seed: args.design.seed,
         strategy: args.strategy,
         russian_roulette: args.russian_roulette,
+        std_error: args.std_error.is_some(),
+        terms: args.terms,
     };
-    let reference = args.reference.as_deref().map(Image::read_pfm).transpose()?;
-    let bar = progress_bar(u64::from(opts.height), quiet);
+    opts.check(rayon::current_num_threads())?;
+    // Every output checked, and the reference read, before any rendering.
+    let terms: Vec<PathBuf> = if args.terms {
+        (0..=opts.max_depth as usize)
+            .map(|k| term_path(&args.out, k))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut outputs: Vec<(&str, &Path)> = vec![("--out", &args.out)];
+    outputs.extend(args.std_error.as_deref().map(|p| ("--std-error", p)));
+    outputs.extend(terms.iter().map(|p| ("--terms", p.as_path())));
+    for (flag, path) in &outputs {
+        check_image_path(path).map_err(|e| format!("{flag}: {e}"))?;
+    }
+    super::output::check_distinct(&outputs)?;
+    if let Some(r) = &args.reference {
+        if let Some((flag, _)) = outputs
+            .iter()
+            .find(|(_, p)| super::output::canonical(p) == super::output::canonical(r))
+        {
+            return Err(format!(
+                "--reference {} is also the {flag} output; write the new render elsewhere",
+                r.display()
+            )
+            .into());
+        }
+    }
+    let reference = args
+        .reference
+        .as_deref()
+        .map(|p| {
+            let img = Image::read_pfm(p).map_err(|e| format!("--reference: {e}"))?;
+            img.check_size(&Image::new(opts.width, opts.height))
+                .map_err(|e| format!("--reference: {e}"))?;
+            Ok::<Image, String>(img)
+        })
+        .transpose()?;
+    let bar = super::progress::bar(u64::from(opts.height), "rows", quiet);
     let start = Instant::now();
     let r = render(&scene, &opts, || bar.inc(1))?;
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     r.image.write(&args.out)?;
     let mut written = vec![args.out.clone()];
-    if args.terms {
-        for (k, t) in r.terms.iter().enumerate() {
-            let p = term_path(&args.out, k);
-            t.write(&p)?;
-            written.push(p);
-        }
+    for (t, p) in r.terms.iter().flatten().zip(&terms) {
+        t.write(p)?;
+        written.push(p.clone());
     }
-    if let Some(p) = &args.std_error {
-        r.std_error.write(p)?;
+    if let (Some(img), Some(p)) = (&r.std_error, &args.std_error) {
+        img.write(p)?;
         written.push(p.clone());
     }
     let (rmse, relative_mse) = match &reference {
@@ -139,7 +167,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         rmse,
         relative_mse,
     };
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
         println!(

@@ -3,8 +3,23 @@
 use mcint::estimate::Integral;
 use serde::Serialize;
 
+/// `x` to `digits` significant digits: fixed notation for magnitudes in `[10⁻⁴, 10¹⁰)`,
+/// scientific otherwise, so that tiny estimates do not print as zeros.
+pub fn significant(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if (-4..10).contains(&magnitude) {
+        let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.prec$e}", prec = digits - 1)
+    }
+}
+
 /// One estimate as the CLI prints it; with `--json` exactly these keys.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Report {
     pub estimate: f64,
     /// NaN (printed as null) for deterministic designs.
@@ -55,20 +70,16 @@ impl Report {
             println!("{}", serde_json::to_string(self)?);
             return Ok(());
         }
-        let opt =
-            |x: Option<f64>, prec: usize| x.map_or("n/a".to_owned(), |v| format!("{v:.prec$}"));
+        let opt = |x: Option<f64>| x.map_or("n/a".to_owned(), |v| significant(v, 11));
         let opt_e =
             |x: Option<f64>| x.map_or("n/a (no error estimate)".to_owned(), |v| format!("{v:.3e}"));
-        println!("estimate   {:.10}", self.estimate);
+        println!("estimate   {}", significant(self.estimate, 11));
         println!("std error  {}", opt_e(self.std_error));
-        println!(
-            "95% CI     [{}, {}]",
-            opt(self.ci_low, 10),
-            opt(self.ci_high, 10)
-        );
+        println!("95% CI     [{}, {}]", opt(self.ci_low), opt(self.ci_high));
         if let Some(exact) = self.exact {
             println!(
-                "exact      {exact:.10}  (abs error {})",
+                "exact      {}  (abs error {})",
+                significant(exact, 11),
                 opt_e(self.abs_error)
             );
         }

@@ -1,10 +1,11 @@
 //! `mcint variance`: the variance of every sampler and variance-reduction method at equal cost.
 
 use super::CliResult;
-use super::problem::{Problem, ProblemArgs};
+use super::args::JsonArg;
+use super::problem::ProblemArgs;
+use mcint::experiment::problem::Problem;
 use mcint::experiment::variance::{VarianceRow, variance_table};
 use serde::Serialize;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -23,9 +24,8 @@ pub struct Args {
     /// Also write the rows as CSV.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: JsonArg,
 }
 
 /// What `--json` prints.
@@ -34,10 +34,11 @@ struct Output<'a> {
     problem: &'a str,
     exact: f64,
     replicates: u32,
+    requested_evaluations: u64,
     rows: &'a [VarianceRow],
 }
 
-/// The table for `problem`, printed, and written as CSV when asked: shared with the demo.
+/// The table for `problem`, written as CSV when asked: shared with the demo.
 pub fn table(
     problem: &Problem,
     samples: u64,
@@ -53,48 +54,44 @@ pub fn table(
         seed,
     )?;
     if let Some(path) = csv {
-        let mut f = std::fs::File::create(path)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        writeln!(f, "sampler,method,evaluations,mean,variance,rmse,reduction")?;
-        for r in &rows {
-            writeln!(
-                f,
-                "{},{},{},{:?},{:?},{:?},{:?}",
-                r.sampler,
-                r.method.name(),
-                r.evaluations,
-                r.mean,
-                r.variance,
-                r.rmse,
-                r.reduction
-            )?;
-        }
+        super::output::write_csv(path, &rows)?;
     }
     Ok(rows)
 }
 
-/// Prints a variance table.
-pub fn print_table(rows: &[VarianceRow]) {
+/// Prints a variance table, and a note where a sampler used fewer evaluations than asked.
+pub fn print_table(rows: &[VarianceRow], requested: u64) {
     println!(
         "{:<11} {:<16} {:>11} {:>14} {:>12} {:>12} {:>10}",
         "sampler", "method", "evaluations", "mean", "variance", "rmse", "reduction"
     );
     for r in rows {
         println!(
-            "{:<11} {:<16} {:>11} {:>14.10} {:>12.4e} {:>12.4e} {:>10.1}",
+            "{:<11} {:<16} {:>11} {:>14} {:>12.4e} {:>12.4e} {:>10.1}",
             r.sampler.name(),
             r.method.name(),
             r.evaluations,
-            r.mean,
+            super::report::significant(r.mean, 10),
             r.variance,
             r.rmse,
             r.reduction
         );
     }
+    for r in rows.iter().filter(|r| r.evaluations != requested) {
+        println!(
+            "({} {}: {} evaluations, the largest valid design not above {requested}; its variance is at that count)",
+            r.sampler.name(),
+            r.method.name(),
+            r.evaluations
+        );
+    }
 }
 
-pub fn run(args: Args) -> CliResult {
-    let problem = args.problem.resolve()?;
+pub fn run(args: Args, given: &[String]) -> CliResult {
+    if let Some(p) = &args.csv {
+        super::output::check_distinct(&[("--csv", p)])?;
+    }
+    let problem = args.problem.resolve(given)?;
     let rows = table(
         &problem,
         args.samples,
@@ -102,20 +99,23 @@ pub fn run(args: Args) -> CliResult {
         args.seed,
         args.csv.as_deref(),
     )?;
-    if args.json {
+    if args.output.json {
         let out = Output {
             problem: &problem.name,
             exact: problem.exact,
             replicates: args.replicates,
+            requested_evaluations: args.samples,
             rows: &rows,
         };
         println!("{}", serde_json::to_string(&out)?);
     } else {
         println!(
-            "{} (exact {:.12}), {} replicates per method\n",
-            problem.name, problem.exact, args.replicates
+            "{} (exact {}), {} replicates per method\n",
+            problem.name,
+            super::report::significant(problem.exact, 12),
+            args.replicates
         );
-        print_table(&rows);
+        print_table(&rows, args.samples);
         println!(
             "\n(reduction = variance of iid uniform / variance of the method, at equal evaluations)"
         );

@@ -91,6 +91,12 @@ impl Integrator {
         self
     }
 
+    /// Sets the seed to one `u64` drawn from `rng`.
+    #[must_use]
+    pub fn seed_from_rng<R: rand::Rng + ?Sized>(self, rng: &mut R) -> Self {
+        self.seed(rng.next_u64())
+    }
+
     /// Sets the number of independent replicates.
     #[must_use]
     pub fn replicates(mut self, replicates: u32) -> Self {

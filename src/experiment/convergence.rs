@@ -21,13 +21,13 @@ use crate::estimate::{
 use crate::sampler::{SamplerKind, Stratified};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// Why a study cannot run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ConvergenceError {
     /// `min_samples > max_samples`, or `min_samples < 2`.
+    #[error("the sample range needs 2 ≤ smallest N ≤ largest N (got {min} and {max})")]
     BadRange {
         /// The smallest N.
         min: u64,
@@ -35,35 +35,14 @@ pub enum ConvergenceError {
         max: u64,
     },
     /// Fewer than 2 replicates: no RMSE spread.
+    #[error("an RMSE needs at least 2 replicates per N (got {0})")]
     TooFewReplicates(u32),
     /// No samplers.
+    #[error("at least one sampler is needed")]
     NoSamplers,
-    /// An integration failed.
-    Integrate(IntegrateError),
-}
-
-impl fmt::Display for ConvergenceError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ConvergenceError::BadRange { min, max } => write!(
-                f,
-                "the sample range needs 2 ≤ --min-samples ≤ --max-samples (got {min} and {max})"
-            ),
-            ConvergenceError::TooFewReplicates(r) => {
-                write!(f, "--replicates must be at least 2 for an RMSE (got {r})")
-            }
-            ConvergenceError::NoSamplers => f.write_str("at least one sampler is needed"),
-            ConvergenceError::Integrate(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for ConvergenceError {}
-
-impl From<IntegrateError> for ConvergenceError {
-    fn from(e: IntegrateError) -> Self {
-        ConvergenceError::Integrate(e)
-    }
+    /// An integration failed (or a design of the study cannot be built).
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
 }
 
 /// One point of a convergence curve.
@@ -77,6 +56,43 @@ pub struct ConvergenceRow {
     /// single run would claim. Matches the RMSE for iid points and overstates it for
     /// stratified and QMC designs.
     pub mean_std_error: f64,
+}
+
+/// One row of a study as a flat record (a CSV line): the sampler's fit beside each point.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConvergenceRecord {
+    /// The sampler.
+    pub sampler: SamplerKind,
+    /// Points per design.
+    pub samples: u64,
+    /// Root-mean-square error over the replicates.
+    pub rmse: f64,
+    /// The mean within-design standard error.
+    pub mean_std_error: f64,
+    /// The sampler's fitted slope.
+    pub slope: f64,
+    /// Its standard error.
+    pub slope_std_error: f64,
+    /// The rate theory predicts.
+    pub theory_slope: f64,
+}
+
+/// Every point of every curve as flat records, curve by curve.
+pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
+    curves
+        .iter()
+        .flat_map(|c| {
+            c.rows.iter().map(|r| ConvergenceRecord {
+                sampler: c.sampler,
+                samples: r.samples,
+                rmse: r.rmse,
+                mean_std_error: r.mean_std_error,
+                slope: c.slope,
+                slope_std_error: c.slope_std_error,
+                theory_slope: c.theory_slope,
+            })
+        })
+        .collect()
 }
 
 /// One sampler's curve and fit.
@@ -94,6 +110,24 @@ pub struct SamplerCurve {
     pub theory_slope: f64,
     /// The measured points.
     pub rows: Vec<ConvergenceRow>,
+}
+
+impl SamplerCurve {
+    /// A legend entry: the sampler, its fitted slope and the theoretical one.
+    pub fn label(&self) -> String {
+        format!(
+            "{}: slope {:.2} ± {:.2} (theory {:.2})",
+            self.sampler, self.slope, self.slope_std_error, self.theory_slope
+        )
+    }
+
+    /// The measured points `(N, RMSE)`.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        self.rows
+            .iter()
+            .map(|r| (r.samples as f64, r.rmse))
+            .collect()
+    }
 }
 
 /// The rate theory predicts for `sampler` in `dim` dimensions, for smooth integrands or across
@@ -198,7 +232,8 @@ impl ConvergenceStudy {
     /// theory rates. `progress` is called once per finished design.
     ///
     /// # Errors
-    /// The first failing design's [`IntegrateError`], in task order.
+    /// Before any work, a design the sampler cannot build at one of the sizes; then the first
+    /// failing design's [`IntegrateError`], in task order.
     pub fn run(
         &self,
         est: &(impl PointEstimator + ?Sized),
@@ -217,6 +252,15 @@ impl ConvergenceStudy {
                     .flat_map(move |n| (0..self.replicates).map(move |r| (s, n, r)))
             })
             .collect();
+        // Every size of every sampler must be buildable: checked before any work.
+        for &kind in &self.samplers {
+            for n in self.sizes(kind, dim) {
+                Integrator::new(kind, n)
+                    .seed(self.seed)
+                    .build_sampler(dim, 0)
+                    .map_err(IntegrateError::from)?;
+            }
+        }
         let results: Vec<Result<(f64, f64), IntegrateError>> = tasks
             .par_iter()
             .map(|&(s, n, r)| {

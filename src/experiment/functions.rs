@@ -16,8 +16,9 @@
 //! quadrature to about 1e-14 (d = 9: −71.63323428022508, which Keister printed as
 //! −71.633234291).
 
+use crate::name::UnknownName;
+use libm::erf;
 use statrs::distribution::{ContinuousCDF, Normal};
-use statrs::function::erf::erf;
 use statrs::function::gamma::gamma;
 use std::f64::consts::PI;
 use std::fmt;
@@ -83,30 +84,35 @@ impl Family {
 
 impl fmt::Display for Family {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
 impl FromStr for Family {
-    type Err = FunctionError;
+    type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Family::ALL
-            .into_iter()
-            .find(|f| f.name() == s)
-            .ok_or_else(|| FunctionError::UnknownFamily(s.to_owned()))
+        crate::name::parse("function", s, &Family::ALL, Family::name)
     }
 }
 
 /// Why a test function could not be built.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum FunctionError {
-    /// An unknown family name.
-    UnknownFamily(String),
     /// Dimension 0.
+    #[error("the dimension must be at least 1")]
     ZeroDimension,
+    /// A dimension beyond [`TestFunction::MAX_DIM`].
+    #[error("dimension {dim} is above the test functions' maximum of {max}")]
+    DimensionTooLarge {
+        /// The dimension asked for.
+        dim: usize,
+        /// The largest supported.
+        max: usize,
+    },
     /// `a` or `u` has neither 1 nor `d` entries.
+    #[error("parameter {name} needs 1 value (used in every dimension) or {dim}, got {got}")]
     ParameterLength {
         /// `"a"` or `"u"`.
         name: &'static str,
@@ -116,28 +122,25 @@ pub enum FunctionError {
         dim: usize,
     },
     /// A parameter outside its range.
-    BadParameter(String),
+    #[error("parameter {name}: {requirement}")]
+    BadParameter {
+        /// `"a"` or `"u"`.
+        name: &'static str,
+        /// What it must satisfy.
+        requirement: String,
+    },
+    /// The parameters make the integral infinite or undefined (an `a` so small that a Gaussian
+    /// is flat to the last bit, say).
+    #[error(
+        "the {family} family with these parameters has no finite integral (exact value {value}); choose a nearer 1"
+    )]
+    NoFiniteIntegral {
+        /// The family.
+        family: Family,
+        /// The exact value computed.
+        value: f64,
+    },
 }
-
-impl fmt::Display for FunctionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            FunctionError::UnknownFamily(s) => write!(
-                f,
-                "unknown function '{s}'; expected one of {}",
-                Family::ALL.map(Family::name).join(", ")
-            ),
-            FunctionError::ZeroDimension => f.write_str("the dimension must be at least 1"),
-            FunctionError::ParameterLength { name, got, dim } => write!(
-                f,
-                "--{name} needs 1 value (used in every dimension) or {dim}, got {got}"
-            ),
-            FunctionError::BadParameter(s) => f.write_str(s),
-        }
-    }
-}
-
-impl std::error::Error for FunctionError {}
 
 /// A test function: a family with its parameters `a` and `u`, of known integral.
 ///
@@ -176,42 +179,61 @@ fn per_dim(
 }
 
 impl TestFunction {
+    /// The largest dimension: parameters are stored per dimension, and `2^16` of them is far
+    /// past any use (Sobol's table ends at 21201).
+    pub const MAX_DIM: usize = 1 << 16;
+
     /// `family` in `dim` dimensions with parameters `a` and `u`, each 1 value (for every
     /// dimension), `dim` values, or none for the defaults ([`Family::default_a`], `u = ½`).
     ///
     /// # Errors
-    /// Dimension 0, parameter lists of the wrong length, non-finite parameters, `u` outside
-    /// `[0, 1]`, or `a ≤ 0` where the family needs `a > 0` (product peak, corner peak,
-    /// gaussian, continuous).
+    /// Dimension 0 or above [`Self::MAX_DIM`], parameter lists of the wrong length, non-finite
+    /// parameters, `u` outside `[0, 1]`, `a ≤ 0` where the family needs `a > 0` (product peak,
+    /// corner peak, gaussian, continuous), or parameters whose exact integral is not finite.
     pub fn new(family: Family, dim: usize, a: &[f64], u: &[f64]) -> Result<Self, FunctionError> {
         if dim == 0 {
             return Err(FunctionError::ZeroDimension);
         }
+        if dim > Self::MAX_DIM {
+            return Err(FunctionError::DimensionTooLarge {
+                dim,
+                max: Self::MAX_DIM,
+            });
+        }
         let a = per_dim("a", a, family.default_a(), dim)?;
         let u = per_dim("u", u, 0.5, dim)?;
-        if a.iter().chain(&u).any(|x| !x.is_finite()) {
-            return Err(FunctionError::BadParameter("a and u must be finite".into()));
+        let bad = |name, requirement: &str| FunctionError::BadParameter {
+            name,
+            requirement: requirement.to_owned(),
+        };
+        if a.iter().any(|x| !x.is_finite()) {
+            return Err(bad("a", "must be finite"));
         }
         if u.iter().any(|&x| !(0.0..=1.0).contains(&x)) {
-            return Err(FunctionError::BadParameter(
-                "u must lie in [0, 1] in every dimension".into(),
-            ));
+            return Err(bad("u", "must lie in [0, 1] in every dimension"));
         }
         let positive = matches!(
             family,
             Family::ProductPeak | Family::CornerPeak | Family::Gaussian | Family::Continuous
         );
         if positive && a.iter().any(|&x| x <= 0.0) {
-            return Err(FunctionError::BadParameter(format!(
-                "the {family} family needs a > 0 in every dimension"
-            )));
+            return Err(bad(
+                "a",
+                &format!("the {family} family needs a > 0 in every dimension"),
+            ));
         }
-        Ok(TestFunction {
+        let f = TestFunction {
             family,
             a,
             u,
             scale: PI.powf(dim as f64 / 2.0),
-        })
+        };
+        match f.exact() {
+            Some(value) if !value.is_finite() => {
+                Err(FunctionError::NoFiniteIntegral { family, value })
+            }
+            _ => Ok(f),
+        }
     }
 
     /// The family.

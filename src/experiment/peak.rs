@@ -11,7 +11,7 @@
 //! proportional to `f` and reaches a relative error below 1e-3 on the same budget.
 
 use crate::estimate::{Marginal, ProductProposal, ProposalError};
-use statrs::function::erf::erf;
+use libm::erf;
 
 /// The peak's standard deviation per dimension, `1/√200`.
 pub const PEAK_STD_DEV: f64 = 0.070_710_678_118_654_75;

@@ -16,6 +16,7 @@ use crate::estimate::{
     PointEstimator, evaluate_design,
 };
 use crate::sampler::{SamplerKind, Stratified};
+use crate::stream::StreamKey;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -112,6 +113,13 @@ pub fn variance_table(
         .collect();
     methods.push((SamplerKind::Uniform, Method::Antithetic));
     methods.push((SamplerKind::Uniform, Method::ControlVariate));
+    // The design size of each method: antithetic pairs cost two evaluations, and a jittered
+    // grid needs m^d points (the largest not above the budget).
+    let points = |kind: SamplerKind, method: Method| match method {
+        Method::Antithetic => evaluations / 2,
+        _ if kind == SamplerKind::Stratified => Stratified::grid_count_at_most(evaluations, dim),
+        _ => evaluations,
+    };
     let tasks: Vec<(usize, u32)> = (0..methods.len())
         .flat_map(|m| (0..replicates).map(move |r| (m, r)))
         .collect();
@@ -119,15 +127,9 @@ pub fn variance_table(
         .par_iter()
         .map(|&(m, r)| {
             let (kind, method) = methods[m];
-            let n = match method {
-                Method::Antithetic => evaluations / 2,
-                _ if kind == SamplerKind::Stratified => {
-                    Stratified::grid_count_at_most(evaluations, dim)
-                }
-                _ => evaluations,
-            };
-            // Methods use independent seeds: the tag keeps their streams apart.
-            let integrator = Integrator::new(kind, n).seed(seed ^ (m as u64) << 48);
+            // Methods use independent streams of the seed.
+            let integrator = Integrator::new(kind, points(kind, method))
+                .seed(StreamKey::new(seed).child(m as u64).get());
             let sampler = integrator.build_sampler(dim, r)?;
             let policy = NonFinitePolicy::Error;
             Ok(match method {
@@ -153,11 +155,8 @@ pub fn variance_table(
             VarianceRow {
                 sampler,
                 method,
-                evaluations: if sampler == SamplerKind::Stratified {
-                    Stratified::grid_count_at_most(evaluations, dim)
-                } else {
-                    evaluations
-                },
+                evaluations: points(sampler, method)
+                    * if method == Method::Antithetic { 2 } else { 1 },
                 mean: acc.mean().unwrap_or(f64::NAN),
                 variance: acc.variance().unwrap_or(f64::NAN),
                 rmse: (est.iter().map(|e| (e - exact).powi(2)).sum::<f64>() / est.len() as f64)

@@ -1,26 +1,87 @@
-//! Pictures: convergence plots and point sets, as PNG or SVG (chosen by the file extension).
+//! Pictures: log-log convergence plots, point sets and labelled image grids, as PNG or SVG
+//! (chosen by the file extension), written atomically.
 //!
-//! Text is drawn with the DejaVu Sans font shipped in `assets/` (Bitstream Vera license), so
-//! PNGs look the same on every machine, whatever fonts it has.
+//! The plots take plain series — labels and numbers — so that any study can draw them. Text is
+//! drawn with the DejaVu Sans font shipped in `assets/` (Bitstream Vera license), so PNGs look
+//! the same on every machine, whatever fonts it has.
 
-use crate::experiment::convergence::SamplerCurve;
+mod grid;
+mod loglog;
+mod points;
+
+pub use grid::{Panel, image_grid};
+pub use loglog::{LogLogSeries, log_log_plot};
+pub use points::point_set_plot;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// Why a picture could not be written.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlotError(String);
+/// Why a picture could not be drawn.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The file name does not end in a known picture format.
+    #[error("{} must end in {allowed}", path.display())]
+    Extension {
+        /// The file.
+        path: PathBuf,
+        /// The endings accepted.
+        allowed: &'static str,
+    },
+    /// Nothing finite and positive to draw.
+    #[error("nothing to plot: {0}")]
+    NoData(&'static str),
+    /// The embedded font could not be loaded.
+    #[error("the embedded font could not be loaded")]
+    Font,
+    /// Drawing failed.
+    #[error("cannot draw {}: {reason}", path.display())]
+    Draw {
+        /// The file.
+        path: PathBuf,
+        /// The drawing library's reason.
+        reason: String,
+    },
+    /// The file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::OutputError),
+}
 
-impl fmt::Display for PlotError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+/// The picture formats by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Png,
+    Svg,
+}
+
+/// The format `path`'s extension names.
+fn format(path: &Path) -> Result<Format, PlotError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png") => Ok(Format::Png),
+        Some("svg") => Ok(Format::Svg),
+        _ => Err(PlotError::Extension {
+            path: path.to_owned(),
+            allowed: ".png or .svg",
+        }),
     }
 }
 
-impl std::error::Error for PlotError {}
+/// Checks that `path` names a picture format this module writes (`.png` or `.svg`) and can be
+/// written, before any work is done.
+///
+/// # Errors
+/// [`PlotError::Extension`] or [`PlotError::Write`].
+pub fn check_plot_path(path: &Path) -> Result<(), PlotError> {
+    format(path)?;
+    Ok(crate::io::check_output(path)?)
+}
 
 /// The embedded font, registered once as "sans-serif".
 fn register_font() -> Result<(), PlotError> {
@@ -33,11 +94,7 @@ fn register_font() -> Result<(), PlotError> {
         )
         .is_ok()
     });
-    if ok {
-        Ok(())
-    } else {
-        Err(PlotError("the embedded font could not be loaded".into()))
-    }
+    if ok { Ok(()) } else { Err(PlotError::Font) }
 }
 
 /// Something that draws itself on any plotters backend.
@@ -45,203 +102,51 @@ trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
-/// Draws `figure` on a PNG or SVG canvas of `size` pixels at `path`.
+/// Draws `figure` on a PNG or SVG canvas of `size` pixels, written atomically to `path`.
 fn with_canvas(path: &Path, size: (u32, u32), figure: &impl Figure) -> Result<(), PlotError> {
+    let format = format(path)?;
     register_font()?;
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let fail = |e: String| PlotError(format!("cannot draw {}: {e}", path.display()));
-    match ext.as_deref() {
-        Some("png") => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            figure.draw(&root).map_err(fail)?;
-            root.present().map_err(|e| fail(e.to_string()))
-        }
-        Some("svg") => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            figure.draw(&root).map_err(fail)?;
-            root.present().map_err(|e| fail(e.to_string()))
-        }
-        _ => Err(PlotError(format!(
-            "{} must end in .png or .svg",
-            path.display()
-        ))),
-    }
+    let mut drawn = Ok(());
+    crate::io::write_atomic_with(path, |tmp| {
+        let result = match format {
+            Format::Png => {
+                let root = BitMapBackend::new(tmp, size).into_drawing_area();
+                figure
+                    .draw(&root)
+                    .and_then(|()| root.present().map_err(|e| e.to_string()))
+            }
+            Format::Svg => {
+                let root = SVGBackend::new(tmp, size).into_drawing_area();
+                figure
+                    .draw(&root)
+                    .and_then(|()| root.present().map_err(|e| e.to_string()))
+            }
+        };
+        result.map_err(|reason| {
+            drawn = Err(reason.clone());
+            std::io::Error::other(reason)
+        })
+    })
+    .map_err(|e| match drawn {
+        Err(reason) => PlotError::Draw {
+            path: path.to_owned(),
+            reason,
+        },
+        Ok(()) => PlotError::Write(e),
+    })
 }
 
 /// A distinct colour per series.
 fn color(i: usize) -> RGBColor {
-    const COLORS: [RGBColor; 6] = [
+    const COLORS: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
         RGBColor(44, 160, 44),
         RGBColor(214, 39, 40),
         RGBColor(148, 103, 189),
         RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
     ];
     COLORS[i % COLORS.len()]
-}
-
-/// A log-log convergence plot: RMSE against N per sampler (markers), the fitted line of each,
-/// and dashed reference lines of the theoretical slopes through each curve's first point; the
-/// legend gives fitted and theoretical slopes.
-///
-/// # Errors
-/// An extension other than `.png`/`.svg`, no data, or a file that cannot be written.
-pub fn convergence_plot(
-    path: &Path,
-    title: &str,
-    curves: &[SamplerCurve],
-) -> Result<(), PlotError> {
-    let points: Vec<(f64, f64)> = curves
-        .iter()
-        .flat_map(|c| {
-            c.rows
-                .iter()
-                .filter(|r| r.rmse > 0.0)
-                .map(|r| (r.samples as f64, r.rmse))
-        })
-        .collect();
-    if points.is_empty() {
-        return Err(PlotError("no positive RMSE to plot".into()));
-    }
-    let (x0, x1) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
-    let (y0, y1) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
-        (a.min(p.1), b.max(p.1))
-    });
-    let figure = Convergence {
-        title,
-        curves,
-        bounds: (x0 / 1.3, x1 * 1.3, y0 / 3.0, y1 * 3.0),
-    };
-    with_canvas(path, (900, 650), &figure)
-}
-
-struct Convergence<'a> {
-    title: &'a str,
-    curves: &'a [SamplerCurve],
-    bounds: (f64, f64, f64, f64),
-}
-
-impl Figure for Convergence<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (title, curves) = (self.title, self.curves);
-        let (x0, x1, y0, y1) = self.bounds;
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(root)
-            .caption(title, ("sans-serif", 26))
-            .margin(20)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("samples N")
-            .y_desc("RMSE")
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0e}"))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (i, c) in curves.iter().enumerate() {
-            let col = color(i);
-            let rows: Vec<(f64, f64)> = c
-                .rows
-                .iter()
-                .filter(|r| r.rmse > 0.0)
-                .map(|r| (r.samples as f64, r.rmse))
-                .collect();
-            let Some(&(n0, e0)) = rows.first() else {
-                continue;
-            };
-            let n1 = rows.last().map_or(n0, |r| r.0);
-            chart
-                .draw_series(rows.iter().map(|&p| Circle::new(p, 4, col.filled())))
-                .map_err(|e| e.to_string())?;
-            let fit = |n: f64| (c.intercept + c.slope * n.ln()).exp();
-            chart
-                .draw_series(LineSeries::new(
-                    [(n0, fit(n0)), (n1, fit(n1))],
-                    col.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(format!(
-                    "{}: slope {:.2} ± {:.2} (theory {:.2})",
-                    c.sampler, c.slope, c.slope_std_error, c.theory_slope
-                ))
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(2)));
-            let theory = |n: f64| e0 * (n / n0).powf(c.theory_slope);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(n0, theory(n0)), (n1, theory(n1))],
-                    6,
-                    5,
-                    col.mix(0.6).stroke_width(1),
-                ))
-                .map_err(|e| e.to_string())?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()
-            .map_err(|e| e.to_string())
-    }
-}
-
-/// Point sets side by side: each panel shows its points in the unit square.
-///
-/// # Errors
-/// An extension other than `.png`/`.svg`, or a file that cannot be written.
-pub fn point_set_plot(path: &Path, panels: &[(String, Vec<[f64; 2]>)]) -> Result<(), PlotError> {
-    let cols = panels.len().clamp(1, 5);
-    let rows = panels.len().div_ceil(cols).max(1);
-    let size = (cols as u32 * 300, rows as u32 * 320);
-    with_canvas(path, size, &PointSets { panels, rows, cols })
-}
-
-struct PointSets<'a> {
-    panels: &'a [(String, Vec<[f64; 2]>)],
-    rows: usize,
-    cols: usize,
-}
-
-impl Figure for PointSets<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (panels, rows, cols) = (self.panels, self.rows, self.cols);
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        for (area, (title, pts)) in root.split_evenly((rows, cols)).iter().zip(panels) {
-            let mut chart = ChartBuilder::on(area)
-                .caption(title, ("sans-serif", 16))
-                .margin(10)
-                .x_label_area_size(20)
-                .y_label_area_size(30)
-                .build_cartesian_2d(0.0..1.0, 0.0..1.0)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_labels(3)
-                .y_labels(3)
-                .label_style(("sans-serif", 11))
-                .draw()
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|p| Circle::new((p[0], p[1]), 2, color(0).filled())),
-                )
-                .map_err(|e| e.to_string())?;
-        }
-        Ok(())
-    }
 }

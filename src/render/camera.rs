@@ -1,6 +1,6 @@
 //! A pinhole camera.
 
-use super::geometry::Ray;
+use crate::geometry::Ray;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +21,7 @@ pub struct Camera {
 
 /// A camera prepared for one image size.
 #[derive(Clone, Copy, Debug)]
-pub struct CameraRays {
+pub(crate) struct CameraRays {
     origin: DVec3,
     forward: DVec3,
     right: DVec3,
@@ -44,7 +44,7 @@ impl Camera {
     }
 
     /// The ray generator for a `width × height` image.
-    pub fn rays(&self, width: u32, height: u32) -> CameraRays {
+    pub(crate) fn rays(&self, width: u32, height: u32) -> CameraRays {
         let forward = (self.look_at - self.origin).normalize();
         let right = forward.cross(self.up).normalize();
         let up = right.cross(forward);
@@ -66,7 +66,7 @@ impl CameraRays {
     /// The ray through film point `(x, y)` in pixels (x right, y down; pixel `(i, j)` covers
     /// `[i, i+1) × [j, j+1)`).
     #[inline]
-    pub fn ray(&self, x: f64, y: f64) -> Ray {
+    pub(crate) fn ray(&self, x: f64, y: f64) -> Ray {
         let dx = x - 0.5 * self.width;
         let dy = 0.5 * self.height - y;
         Ray {

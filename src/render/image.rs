@@ -1,9 +1,8 @@
 //! Linear RGB images: PNG (tone-mapped sRGB), PFM and OpenEXR output, and error metrics.
 
+use crate::io::{OutputError, write_atomic, write_atomic_with};
 use glam::DVec3;
-use std::fmt;
-use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A linear RGB image, row-major from the top-left.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,26 +15,84 @@ pub struct Image {
     pub pixels: Vec<DVec3>,
 }
 
-/// Why an image could not be written or read.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ImageError(pub String);
+/// Why an image could not be written, read or compared.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ImageError {
+    /// The file name does not end in a known image format.
+    #[error("{} must end in {allowed}", path.display())]
+    Extension {
+        /// The file.
+        path: PathBuf,
+        /// The endings accepted.
+        allowed: &'static str,
+    },
+    /// Two images of different sizes.
+    #[error("the reference is {}×{} but the image is {}×{}", reference.0, reference.1, image.0, image.1)]
+    SizeMismatch {
+        /// The reference's width and height.
+        reference: (u32, u32),
+        /// The image's width and height.
+        image: (u32, u32),
+    },
+    /// A file that is not a readable image of the expected format.
+    #[error("{} is not a readable color PFM: {reason}", path.display())]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The file could not be written.
+    #[error(transparent)]
+    Write(#[from] OutputError),
+}
 
-impl fmt::Display for ImageError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+/// The image formats by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Png,
+    Pfm,
+    Exr,
+}
+
+/// The format `path`'s extension names.
+fn format(path: &Path) -> Result<Format, ImageError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png") => Ok(Format::Png),
+        Some("pfm") => Ok(Format::Pfm),
+        Some("exr") => Ok(Format::Exr),
+        _ => Err(ImageError::Extension {
+            path: path.to_owned(),
+            allowed: ".png, .pfm or .exr",
+        }),
     }
 }
 
-impl std::error::Error for ImageError {}
+/// Checks that `path` names an image format [`Image::write`] writes and can be written, before
+/// any rendering is done.
+///
+/// # Errors
+/// [`ImageError::Extension`] or [`ImageError::Write`].
+pub fn check_image_path(path: &Path) -> Result<(), ImageError> {
+    format(path)?;
+    Ok(crate::io::check_output(path)?)
+}
 
-/// The sRGB transfer function of a linear value in `[0, 1]`.
-fn srgb(x: f64) -> f64 {
+/// The 8-bit sRGB encoding of a linear value (clamped to `[0, 1]`), as PNG output stores it.
+pub fn srgb8(x: f64) -> u8 {
     let x = x.clamp(0.0, 1.0);
-    if x <= 0.003_130_8 {
+    let v = if x <= 0.003_130_8 {
         12.92 * x
     } else {
         1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
+    };
+    (v * 255.0 + 0.5) as u8
 }
 
 impl Image {
@@ -89,73 +146,73 @@ impl Image {
         Ok(sum / (3 * self.pixels.len()) as f64)
     }
 
-    fn check_size(&self, o: &Image) -> Result<(), ImageError> {
-        if (self.width, self.height) == (o.width, o.height) {
+    /// Checks that `reference` has this image's size.
+    ///
+    /// # Errors
+    /// [`ImageError::SizeMismatch`].
+    pub fn check_size(&self, reference: &Image) -> Result<(), ImageError> {
+        if (self.width, self.height) == (reference.width, reference.height) {
             Ok(())
         } else {
-            Err(ImageError(format!(
-                "the reference is {}×{} but the image is {}×{}",
-                o.width, o.height, self.width, self.height
-            )))
+            Err(ImageError::SizeMismatch {
+                reference: (reference.width, reference.height),
+                image: (self.width, self.height),
+            })
         }
     }
 
-    /// Writes the image by extension: `.png` (clamped, sRGB), `.pfm` or `.exr` (linear float).
+    /// Writes the image by extension, atomically: `.png` (clamped, sRGB), `.pfm` or `.exr`
+    /// (linear float).
     ///
     /// # Errors
     /// Another extension, or an I/O failure.
     pub fn write(&self, path: &Path) -> Result<(), ImageError> {
-        let fail =
-            |e: &dyn fmt::Display| ImageError(format!("cannot write {}: {e}", path.display()));
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("png") => {
+        let io = |e: &dyn std::fmt::Display| std::io::Error::other(e.to_string());
+        match format(path)? {
+            Format::Png => {
                 let bytes: Vec<u8> = self
                     .pixels
                     .iter()
-                    .flat_map(|p| p.to_array().map(|c| (srgb(c) * 255.0 + 0.5) as u8))
+                    .flat_map(|p| p.to_array().map(srgb8))
                     .collect();
-                image::save_buffer(
-                    path,
-                    &bytes,
-                    self.width,
-                    self.height,
-                    image::ColorType::Rgb8,
-                )
-                .map_err(|e| fail(&e))
+                write_atomic_with(path, |tmp| {
+                    image::save_buffer_with_format(
+                        tmp,
+                        &bytes,
+                        self.width,
+                        self.height,
+                        image::ColorType::Rgb8,
+                        image::ImageFormat::Png,
+                    )
+                    .map_err(|e| io(&e))
+                })?;
             }
-            Some("pfm") => {
-                let mut out = Vec::with_capacity(self.pixels.len() * 12 + 32);
-                write!(out, "PF\n{} {}\n-1.0\n", self.width, self.height).map_err(|e| fail(&e))?;
+            Format::Pfm => write_atomic(path, |w| {
+                write!(w, "PF\n{} {}\n-1.0\n", self.width, self.height)?;
                 // PFM stores rows bottom to top, little-endian for a negative scale.
                 for y in (0..self.height).rev() {
                     for x in 0..self.width {
                         for c in self.get(x, y).to_array() {
-                            out.extend_from_slice(&(c as f32).to_le_bytes());
+                            w.write_all(&(c as f32).to_le_bytes())?;
                         }
                     }
                 }
-                std::fs::write(path, out).map_err(|e| fail(&e))
-            }
-            Some("exr") => exr::prelude::write_rgb_file(
-                path,
-                self.width as usize,
-                self.height as usize,
-                |x, y| {
-                    let p = self.pixels[y * self.width as usize + x];
-                    (p.x as f32, p.y as f32, p.z as f32)
-                },
-            )
-            .map_err(|e| fail(&e)),
-            _ => Err(ImageError(format!(
-                "{} must end in .png, .pfm or .exr",
-                path.display()
-            ))),
+                Ok(())
+            })?,
+            Format::Exr => write_atomic_with(path, |tmp| {
+                exr::prelude::write_rgb_file(
+                    tmp,
+                    self.width as usize,
+                    self.height as usize,
+                    |x, y| {
+                        let p = self.pixels[y * self.width as usize + x];
+                        (p.x as f32, p.y as f32, p.z as f32)
+                    },
+                )
+                .map_err(|e| io(&e))
+            })?,
         }
+        Ok(())
     }
 
     /// Reads a PFM file (color, either byte order).
@@ -163,11 +220,9 @@ impl Image {
     /// # Errors
     /// A missing or malformed file.
     pub fn read_pfm(path: &Path) -> Result<Image, ImageError> {
-        let fail = |s: &str| {
-            ImageError(format!(
-                "{} is not a readable color PFM: {s}",
-                path.display()
-            ))
+        let fail = |s: &str| ImageError::Unreadable {
+            path: path.to_owned(),
+            reason: s.to_owned(),
         };
         let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
         let mut fields = Vec::new();
@@ -208,40 +263,5 @@ impl Image {
             img.pixels[y * w as usize + x][channel] = v;
         }
         Ok(img)
-    }
-
-    /// Pixels scaled by an integer factor (nearest neighbour), for figures.
-    pub fn upscaled(&self, factor: u32) -> Image {
-        let (w, h) = (self.width * factor, self.height * factor);
-        let mut out = Image::new(w, h);
-        for y in 0..h {
-            for x in 0..w {
-                out.pixels[(y * w + x) as usize] = self.get(x / factor, y / factor);
-            }
-        }
-        out
-    }
-
-    /// Images side by side in rows of `columns`, separated by a `gap` of white.
-    pub fn mosaic(images: &[Image], columns: usize, gap: u32) -> Image {
-        let (cw, ch) = images
-            .iter()
-            .fold((0, 0), |(w, h), i| (w.max(i.width), h.max(i.height)));
-        let rows = images.len().div_ceil(columns.max(1)) as u32;
-        let cols = columns.min(images.len()).max(1) as u32;
-        let mut out = Image::new(cols * cw + (cols + 1) * gap, rows * ch + (rows + 1) * gap);
-        out.pixels.fill(DVec3::ONE);
-        for (k, img) in images.iter().enumerate() {
-            let (ox, oy) = (
-                gap + (k as u32 % cols) * (cw + gap),
-                gap + (k as u32 / cols) * (ch + gap),
-            );
-            for y in 0..img.height {
-                for x in 0..img.width {
-                    out.pixels[((oy + y) * out.width + ox + x) as usize] = img.get(x, y);
-                }
-            }
-        }
-        out
     }
 }

@@ -121,35 +121,3 @@ impl fmt::Display for SamplerError {
 }
 
 impl std::error::Error for SamplerError {}
-
-/// An unknown name where a sampler or scramble name was expected.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ParseSamplerError {
-    what: &'static str,
-    got: String,
-    known: Vec<&'static str>,
-}
-
-impl ParseSamplerError {
-    pub(crate) fn new(what: &'static str, got: &str, known: &[&'static str]) -> Self {
-        ParseSamplerError {
-            what,
-            got: got.to_owned(),
-            known: known.to_vec(),
-        }
-    }
-}
-
-impl fmt::Display for ParseSamplerError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "unknown {} '{}'; expected one of {}",
-            self.what,
-            self.got,
-            self.known.join(", ")
-        )
-    }
-}
-
-impl std::error::Error for ParseSamplerError {}

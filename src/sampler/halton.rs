@@ -1,7 +1,7 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
-use super::hash::{splitmix, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
 
 /// The Halton sequence (Halton 1960): coordinate `j` of point `i` is the radical inverse of `i`

@@ -1,7 +1,7 @@
 //! Latin hypercube sampling.
 
-use super::hash::{GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use crate::hash::{GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, unit_f64};
 use crate::stream::StreamKey;
 
 /// `n` points such that in every dimension each interval `[k/n, (k+1)/n)` holds exactly one.

@@ -35,13 +35,14 @@
 
 mod error;
 mod halton;
-pub(crate) mod hash;
 mod lhs;
 mod sobol;
 mod stratified;
 mod uniform;
 
-pub use error::{ParseSamplerError, SamplerError};
+pub use error::SamplerError;
+
+use crate::name::UnknownName;
 pub use halton::Halton;
 pub use lhs::LatinHypercube;
 pub use sobol::Sobol;
@@ -50,6 +51,12 @@ pub use uniform::Uniform;
 
 use std::fmt;
 use std::str::FromStr;
+
+/// The largest dimension of the samplers without a table (uniform, stratified, Latin
+/// hypercube): `2^16`. Buffers hold blocks of points, `8·d` bytes each, so this keeps every
+/// buffer of a block of 256 points within 128 MiB; far more dimensions than any integrand here
+/// uses (Sobol's table ends at 21201).
+pub const MAX_DIM: usize = 1 << 16;
 
 /// The largest double below 1, `1 - 2^-53`: samplers clamp to it so that rounding never yields 1.
 pub const ONE_MINUS_EPSILON: f64 = 1.0 - f64::EPSILON / 2.0;
@@ -114,20 +121,15 @@ impl Scramble {
 
 impl fmt::Display for Scramble {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
 impl FromStr for Scramble {
-    type Err = ParseSamplerError;
+    type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Scramble::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                ParseSamplerError::new("scramble", s, &Scramble::ALL.map(Scramble::name))
-            })
+        crate::name::parse("scramble", s, &Scramble::ALL, Scramble::name)
     }
 }
 
@@ -178,12 +180,13 @@ impl SamplerKind {
         }
     }
 
-    /// The largest dimension this sampler supports.
+    /// The largest dimension this sampler supports: the Sobol and Halton tables', and
+    /// [`MAX_DIM`] for the others.
     pub fn max_dim(self) -> usize {
         match self {
             SamplerKind::Sobol => Sobol::MAX_DIM,
             SamplerKind::Halton => Halton::MAX_DIM,
-            _ => usize::MAX,
+            _ => MAX_DIM,
         }
     }
 
@@ -194,6 +197,21 @@ impl SamplerKind {
     /// As for [`build_scrambled`](Self::build_scrambled).
     pub fn build(self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
         self.build_scrambled(dim, n, seed, self.default_scramble())
+    }
+
+    /// Builds this sampler with its default randomization, seeded by one `u64` drawn from
+    /// `rng`: the door from a `rand` generator to the reproducible designs (the design is then
+    /// a pure function of that number, like any other seed).
+    ///
+    /// # Errors
+    /// As for [`build_scrambled`](Self::build_scrambled).
+    pub fn build_from_rng<R: rand::Rng + ?Sized>(
+        self,
+        dim: usize,
+        n: u64,
+        rng: &mut R,
+    ) -> Result<AnySampler, SamplerError> {
+        self.build(dim, n, rng.next_u64())
     }
 
     /// Builds this sampler with an explicit randomization (`None` for the samplers that take
@@ -234,20 +252,15 @@ impl SamplerKind {
 
 impl fmt::Display for SamplerKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
 impl FromStr for SamplerKind {
-    type Err = ParseSamplerError;
+    type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        SamplerKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                ParseSamplerError::new("sampler", s, &SamplerKind::ALL.map(SamplerKind::name))
-            })
+        crate::name::parse("sampler", s, &SamplerKind::ALL, SamplerKind::name)
     }
 }
 

@@ -1,7 +1,7 @@
 //! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
 
-use super::hash::{owen_scramble_reversed, splitmix};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
+use crate::hash::{owen_scramble_reversed, splitmix};
 use crate::stream::StreamKey;
 use std::borrow::Cow;
 use std::sync::OnceLock;

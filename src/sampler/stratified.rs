@@ -1,7 +1,7 @@
 //! Jittered (stratified) sampling on a regular grid.
 
-use super::hash::{splitmix, unit_f64};
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
 
 /// One uniformly jittered point in each cell of an `m × … × m` grid: `n = m^d` points.

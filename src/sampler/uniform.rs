@@ -1,7 +1,7 @@
 //! Independent uniform points.
 
-use super::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, unit_f64};
 use super::{Sampler, SamplerError, SamplerKind, check_common};
+use crate::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, unit_f64};
 use crate::stream::StreamKey;
 
 /// `n` independent, uniformly distributed points in `[0, 1)^d`.

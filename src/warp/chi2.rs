@@ -149,15 +149,7 @@ impl ChiSquareTest {
         lo: DVec2,
         hi: DVec2,
     ) -> Chi2Outcome {
-        self.run(
-            points,
-            [[lo.x, hi.x], [lo.y, hi.y]],
-            |u| {
-                let x = warp(u);
-                [x.x, x.y]
-            },
-            |p| pdf(DVec2::new(p[0], p[1])),
-        )
+        self.planar_samples(sampler_points(points, self.samples).map(warp), pdf, lo, hi)
     }
 
     /// Tests a warp to the unit sphere of directions against `pdf` w.r.t. solid angle.
@@ -167,14 +159,38 @@ impl ChiSquareTest {
         warp: impl Fn([f64; 2]) -> DVec3,
         pdf: impl Fn(DVec3) -> f64,
     ) -> Chi2Outcome {
+        self.spherical_samples(sampler_points(points, self.samples).map(warp), pdf)
+    }
+
+    /// [`planar`](Self::planar) for points from any source — a `rand` distribution, say:
+    /// `samples` of them are taken from `points`.
+    pub fn planar_samples(
+        &self,
+        points: impl IntoIterator<Item = DVec2>,
+        pdf: impl Fn(DVec2) -> f64,
+        lo: DVec2,
+        hi: DVec2,
+    ) -> Chi2Outcome {
         self.run(
-            points,
-            [[-1.0, 1.0], [0.0, 2.0 * PI]],
-            |u| {
-                let w = warp(u);
+            points.into_iter().map(|x| [x.x, x.y]),
+            [[lo.x, hi.x], [lo.y, hi.y]],
+            |p| pdf(DVec2::new(p[0], p[1])),
+        )
+    }
+
+    /// [`spherical`](Self::spherical) for directions from any source: `samples` of them are
+    /// taken from `directions`.
+    pub fn spherical_samples(
+        &self,
+        directions: impl IntoIterator<Item = DVec3>,
+        pdf: impl Fn(DVec3) -> f64,
+    ) -> Chi2Outcome {
+        self.run(
+            directions.into_iter().map(|w| {
                 let phi = w.y.atan2(w.x);
                 [w.z, if phi < 0.0 { phi + 2.0 * PI } else { phi }]
-            },
+            }),
+            [[-1.0, 1.0], [0.0, 2.0 * PI]],
             |p| {
                 let r = (1.0 - p[0] * p[0]).max(0.0).sqrt();
                 pdf(DVec3::new(r * p[1].cos(), r * p[1].sin(), p[0]))
@@ -182,13 +198,12 @@ impl ChiSquareTest {
         )
     }
 
-    /// The test in parameter coordinates: `to_param` warps `u` and returns the point's
-    /// parameters, `density` is the pdf w.r.t. parameter area.
+    /// The test in parameter coordinates: `params` are the points' parameters (up to
+    /// `samples` of them are used), `density` is the pdf w.r.t. parameter area.
     fn run(
         &self,
-        points: &impl Sampler,
+        params: impl Iterator<Item = [f64; 2]>,
         bounds: [[f64; 2]; 2],
-        to_param: impl Fn([f64; 2]) -> [f64; 2],
         density: impl Fn([f64; 2]) -> f64,
     ) -> Chi2Outcome {
         let [nx, ny] = self.bins;
@@ -197,25 +212,18 @@ impl ChiSquareTest {
         // Observed counts.
         let mut observed = vec![0u64; nx * ny];
         let mut stray = 0u64;
-        let n = self.samples.min(points.num_points());
-        let mut buf = vec![0.0; 2 * 1024];
-        let mut start = 0;
-        while start < n {
-            let m = 1024.min(n - start) as usize;
-            points.fill(start, &mut buf[..2 * m]);
-            for u in buf[..2 * m].chunks_exact(2) {
-                let p = to_param([u[0], u[1]]);
-                let (i, j) = (((p[0] - x0) / hx).floor(), ((p[1] - y0) / hy).floor());
-                // Points exactly on the upper edge belong to the last bin.
-                let i = if p[0] == x1 { nx as f64 - 1.0 } else { i };
-                let j = if p[1] == y1 { ny as f64 - 1.0 } else { j };
-                if i >= 0.0 && j >= 0.0 && (i as usize) < nx && (j as usize) < ny {
-                    observed[i as usize * ny + j as usize] += 1;
-                } else {
-                    stray += 1;
-                }
+        let mut n = 0u64;
+        for p in params.take(usize::try_from(self.samples).unwrap_or(usize::MAX)) {
+            n += 1;
+            let (i, j) = (((p[0] - x0) / hx).floor(), ((p[1] - y0) / hy).floor());
+            // Points exactly on the upper edge belong to the last bin.
+            let i = if p[0] == x1 { nx as f64 - 1.0 } else { i };
+            let j = if p[1] == y1 { ny as f64 - 1.0 } else { j };
+            if i >= 0.0 && j >= 0.0 && (i as usize) < nx && (j as usize) < ny {
+                observed[i as usize * ny + j as usize] += 1;
+            } else {
+                stray += 1;
             }
-            start += m as u64;
         }
         // Expected counts.
         let tol = 1e-9 / (nx * ny) as f64;
@@ -284,6 +292,18 @@ impl ChiSquareTest {
             worst,
         }
     }
+}
+
+/// The first `n` points of a 2-D design, filled block by block.
+fn sampler_points(points: &impl Sampler, n: u64) -> impl Iterator<Item = [f64; 2]> + '_ {
+    let n = n.min(points.num_points());
+    (0..n.div_ceil(1024)).flat_map(move |b| {
+        let start = b * 1024;
+        let m = 1024.min(n - start) as usize;
+        let mut buf = vec![0.0; 2 * m];
+        points.fill(start, &mut buf);
+        (0..m).map(move |k| [buf[2 * k], buf[2 * k + 1]])
+    })
 }
 
 /// Gauss–Legendre nodes and weights on [−1, 1], 4 points.

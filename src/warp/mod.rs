@@ -6,7 +6,9 @@
 //! `X_to_square(x)`. Warps take uniform numbers, never a generator, so the same warp serves iid
 //! and QMC input; they are continuous and (except at seams) monotone, so stratification survives.
 //! Directions are `glam::DVec3` in a local frame with the normal along `+z`; [`Frame`] moves them
-//! to world space.
+//! to world space. The same warps are `rand` distributions ([`UniformSphere`],
+//! [`CosineHemisphere`], [`UniformCone`], …), each with its `pdf`, for code that samples from
+//! an `Rng`.
 //!
 //! [`chi2`] is a reusable chi-square harness that checks any warp against its density.
 //!
@@ -21,11 +23,16 @@
 
 pub mod chi2;
 mod disk;
+mod distributions;
 mod frame;
 mod sphere;
 mod triangle;
 
 pub use disk::{square_to_uniform_disk, uniform_disk_pdf, uniform_disk_to_square};
+pub use distributions::{
+    CosineHemisphere, CosinePower, UniformCone, UniformDisk, UniformHemisphere, UniformSphere,
+    UniformTriangle, WarpError,
+};
 pub use frame::Frame;
 pub use sphere::{
     cone_to_square, cosine_hemisphere_pdf, cosine_hemisphere_to_square, cosine_power_pdf,

@@ -1,112 +1,14 @@
-//! Rays, shapes and their intersections, and uniform area sampling of shapes.
+//! Quads prepared for intersection, and batches of rays tested against many quads at once in
+//! vector lanes: the renderer's hot loop for the box-shaped scenes of architecture.
 
-use crate::warp::{Frame, square_to_uniform_disk, square_to_uniform_triangle};
+use super::ray::{Hit, Ray};
 use glam::DVec3;
-use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
-
-/// A ray `o + t d`, `t ∈ (t_min, t_max)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ray {
-    /// Origin.
-    pub origin: DVec3,
-    /// Unit direction.
-    pub dir: DVec3,
-}
-
-/// Offset of secondary-ray origins along the normal, against self-intersection.
-pub const EPSILON: f64 = 1e-7;
-
-/// A shape in world space.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase")]
-pub enum Shape {
-    /// A sphere; the normal points outward.
-    Sphere {
-        /// Centre.
-        center: DVec3,
-        /// Radius.
-        radius: f64,
-    },
-    /// The parallelogram `corner + s·edge1 + t·edge2`, `s, t ∈ [0, 1]`; normal `edge1 × edge2`.
-    Quad {
-        /// A corner.
-        corner: DVec3,
-        /// First edge.
-        edge1: DVec3,
-        /// Second edge.
-        edge2: DVec3,
-    },
-    /// A disk; the normal is `normal`.
-    Disk {
-        /// Centre.
-        center: DVec3,
-        /// Unit normal.
-        normal: DVec3,
-        /// Radius.
-        radius: f64,
-    },
-    /// A triangle; normal `(v1 − v0) × (v2 − v0)`.
-    Triangle {
-        /// Vertices.
-        v: [DVec3; 3],
-    },
-}
-
-/// Where a ray hit a shape.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    /// Ray parameter.
-    pub t: f64,
-    /// Geometric unit normal (the shape's own orientation).
-    pub normal: DVec3,
-}
-
-/// An axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bounds {
-    /// Lower corner.
-    pub lo: DVec3,
-    /// Upper corner.
-    pub hi: DVec3,
-}
-
-impl Bounds {
-    /// The empty box.
-    pub const EMPTY: Bounds = Bounds {
-        lo: DVec3::INFINITY,
-        hi: DVec3::NEG_INFINITY,
-    };
-
-    /// The smallest box holding both.
-    pub fn union(self, o: Bounds) -> Bounds {
-        Bounds {
-            lo: self.lo.min(o.lo),
-            hi: self.hi.max(o.hi),
-        }
-    }
-
-    /// The centre.
-    pub fn center(&self) -> DVec3 {
-        0.5 * (self.lo + self.hi)
-    }
-
-    /// The slab test: whether the ray meets the box within `(0, t_max)`.
-    #[inline]
-    pub fn hit(&self, origin: DVec3, inv_dir: DVec3, t_max: f64) -> bool {
-        let t0 = (self.lo - origin) * inv_dir;
-        let t1 = (self.hi - origin) * inv_dir;
-        let near = t0.min(t1).max_element().max(0.0);
-        let far = t0.max(t1).min_element().min(t_max);
-        near <= far
-    }
-}
 
 /// A parallelogram prepared for intersection: its normal `n = e₁ × e₂`, and the dual vectors
 /// `w₁ = (e₂ × n)/|n|²`, `w₂ = (n × e₁)/|n|²`, for which `q · w₁` and `q · w₂` are the coordinates
 /// of `corner + q` in the `(e₁, e₂)` basis.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QuadFrame {
+pub(crate) struct QuadFrame {
     corner: DVec3,
     n: DVec3,
     unit_n: DVec3,
@@ -116,7 +18,7 @@ pub struct QuadFrame {
 
 impl QuadFrame {
     /// The frame of `corner + s·edge1 + t·edge2`.
-    pub fn new(corner: DVec3, edge1: DVec3, edge2: DVec3) -> Self {
+    pub(crate) fn new(corner: DVec3, edge1: DVec3, edge2: DVec3) -> Self {
         let n = edge1.cross(edge2);
         let n2 = n.length_squared();
         QuadFrame {
@@ -128,14 +30,9 @@ impl QuadFrame {
         }
     }
 
-    /// The unit normal.
-    pub fn normal(&self) -> DVec3 {
-        self.unit_n
-    }
-
-    /// The hit with `EPSILON < t < t_max`, if any: the test of [`QuadPacks`] for one ray.
+    /// The hit with `0 < t < t_max`, if any: the test of [`QuadPacks`] for one ray.
     #[inline(always)]
-    pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+    pub(crate) fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
         let t = quad_distance(&self.row(), ray.origin.to_array(), ray.dir.to_array());
         (t < t_max).then_some(Hit {
             t,
@@ -185,14 +82,14 @@ impl AxisQuad {
     }
 }
 
-/// Where the ray hits in `(t, u, v)`, as `t` if `EPSILON < t` and `(u, v) ∈ [0, 1]²`, else `∞`.
+/// Where the ray hits in `(t, u, v)`, as `t` if `0 < t` and `(u, v) ∈ [0, 1]²`, else `∞`.
 #[inline(always)]
 fn accept(t: f64, u: f64, v: f64) -> f64 {
-    let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (t > EPSILON);
+    let inside = (0.0..=1.0).contains(&u) & (0.0..=1.0).contains(&v) & (t > 0.0);
     if inside { t } else { f64::INFINITY }
 }
 
-/// The distance along `o + t d` to the quad `q` where the ray hits it beyond `EPSILON`, else
+/// The distance along `o + t d` to the quad `q` where the ray hits it at `t > 0`, else
 /// `∞` (a parallel ray gives a NaN or infinite `t`, which is refused). Branch-free, so that the
 /// loop over a batch of rays vectorizes.
 #[inline(always)]
@@ -280,7 +177,7 @@ impl RayBatch {
 /// the Cornell box: the box tests mispredict and serialize what the vector units overlap).
 /// Axis-aligned quads take the division-free [`AxisQuad`] test.
 #[derive(Clone, Debug, Default)]
-pub struct QuadPacks {
+pub(crate) struct QuadPacks {
     /// The axis-aligned quads, by the axis of their normal.
     axis: [Vec<AxisQuad>; 3],
     general: Vec<QuadRow>,
@@ -291,13 +188,13 @@ pub struct QuadPacks {
 
 impl QuadPacks {
     /// The most quads one set holds (quads are numbered in the low bits of a `u64` key).
-    pub const MAX: usize = 64;
+    pub(crate) const MAX: usize = 64;
 
     /// Packs `quads` (at most [`Self::MAX`]), each with the caller's index.
     ///
     /// # Panics
     /// With more than [`Self::MAX`] quads.
-    pub fn new(quads: &[(usize, QuadFrame)]) -> Self {
+    pub(crate) fn new(quads: &[(usize, QuadFrame)]) -> Self {
         assert!(
             quads.len() <= Self::MAX,
             "at most {} packed quads",
@@ -323,7 +220,7 @@ impl QuadPacks {
 
     /// The nearest hit below `t_max` among the packed quads: `(caller's index, hit)`.
     #[inline]
-    pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<(usize, Hit)> {
+    pub(crate) fn nearest(&self, ray: &Ray, t_max: f64) -> Option<(usize, Hit)> {
         let mut out = [None];
         self.nearest_many(&[(*ray, t_max)], &mut out);
         out[0]
@@ -331,7 +228,7 @@ impl QuadPacks {
 
     /// Whether any packed quad is hit below `t_max` (a shadow ray's question).
     #[inline]
-    pub fn any_hit(&self, ray: &Ray, t_max: f64) -> bool {
+    pub(crate) fn any_hit(&self, ray: &Ray, t_max: f64) -> bool {
         let mut out = [false];
         self.any_hit_many(&[(*ray, t_max)], &mut out);
         out[0]
@@ -339,7 +236,7 @@ impl QuadPacks {
 
     /// [`nearest`](Self::nearest) for each `(ray, t_max)` of `rays`, into `out` (of the same
     /// length), eight rays at a time.
-    pub fn nearest_many(&self, rays: &[(Ray, f64)], out: &mut [Option<(usize, Hit)>]) {
+    pub(crate) fn nearest_many(&self, rays: &[(Ray, f64)], out: &mut [Option<(usize, Hit)>]) {
         for (rays, out) in rays.chunks(LANES).zip(out.chunks_mut(LANES)) {
             let keys = nearest_keys(&self.axis, &self.general, &RayBatch::new(rays));
             for (key, out) in keys.into_iter().zip(out) {
@@ -354,7 +251,7 @@ impl QuadPacks {
 
     /// [`any_hit`](Self::any_hit) for each `(ray, t_max)` of `rays`, into `out` (of the same
     /// length), eight rays at a time.
-    pub fn any_hit_many(&self, rays: &[(Ray, f64)], out: &mut [bool]) {
+    pub(crate) fn any_hit_many(&self, rays: &[(Ray, f64)], out: &mut [bool]) {
         for (rays, out) in rays.chunks(LANES).zip(out.chunks_mut(LANES)) {
             let hits = any_hits(&self.axis, &self.general, &RayBatch::new(rays));
             out.copy_from_slice(&hits[..out.len()]);
@@ -427,180 +324,4 @@ fn any_hits(axis: &[Vec<AxisQuad>; 3], general: &[QuadRow], batch: &RayBatch) ->
             .any(|q| fold(axis_quad_distances::<2>(q, batch)))
         || general.iter().any(|q| fold(quad_distances(q, batch)));
     hit
-}
-
-impl Shape {
-    /// The nearest hit with `EPSILON < t < t_max`.
-    #[inline(always)]
-    pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        let (o, d) = (ray.origin, ray.dir);
-        let valid = |t: f64| t > EPSILON && t < t_max;
-        match *self {
-            Shape::Sphere { center, radius } => {
-                let oc = o - center;
-                let b = oc.dot(d);
-                let disc = b * b - (oc.length_squared() - radius * radius);
-                if disc < 0.0 {
-                    return None;
-                }
-                let s = disc.sqrt();
-                let t = [-b - s, -b + s].into_iter().find(|&t| valid(t))?;
-                Some(Hit {
-                    t,
-                    normal: (o + t * d - center) / radius,
-                })
-            }
-            Shape::Quad {
-                corner,
-                edge1,
-                edge2,
-            } => QuadFrame::new(corner, edge1, edge2).intersect(ray, t_max),
-            Shape::Disk {
-                center,
-                normal,
-                radius,
-            } => {
-                let denom = d.dot(normal);
-                if denom == 0.0 {
-                    return None;
-                }
-                let t = (center - o).dot(normal) / denom;
-                (valid(t) && (o + t * d - center).length_squared() <= radius * radius)
-                    .then_some(Hit { t, normal })
-            }
-            Shape::Triangle { v } => {
-                // Möller–Trumbore.
-                let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
-                let p = d.cross(e2);
-                let det = e1.dot(p);
-                if det == 0.0 {
-                    return None;
-                }
-                let inv = 1.0 / det;
-                let s = o - v[0];
-                let a = s.dot(p) * inv;
-                if !(0.0..=1.0).contains(&a) {
-                    return None;
-                }
-                let q = s.cross(e1);
-                let b = d.dot(q) * inv;
-                if b < 0.0 || a + b > 1.0 {
-                    return None;
-                }
-                let t = e2.dot(q) * inv;
-                valid(t).then(|| Hit {
-                    t,
-                    normal: e1.cross(e2).normalize(),
-                })
-            }
-        }
-    }
-
-    /// The bounding box.
-    pub fn bounds(&self) -> Bounds {
-        match *self {
-            Shape::Sphere { center, radius } => Bounds {
-                lo: center - radius,
-                hi: center + radius,
-            },
-            Shape::Quad {
-                corner,
-                edge1,
-                edge2,
-            } => {
-                let pts = [
-                    corner,
-                    corner + edge1,
-                    corner + edge2,
-                    corner + edge1 + edge2,
-                ];
-                pts.iter()
-                    .fold(Bounds::EMPTY, |b, &p| b.union(Bounds { lo: p, hi: p }))
-            }
-            Shape::Disk {
-                center,
-                normal,
-                radius,
-            } => {
-                // Extent along axis k: r √(1 − n_k²).
-                let e = radius * (DVec3::ONE - normal * normal).max(DVec3::ZERO).powf(0.5);
-                Bounds {
-                    lo: center - e,
-                    hi: center + e,
-                }
-            }
-            Shape::Triangle { v } => v
-                .iter()
-                .fold(Bounds::EMPTY, |b, &p| b.union(Bounds { lo: p, hi: p })),
-        }
-    }
-
-    /// The surface area.
-    pub fn area(&self) -> f64 {
-        match *self {
-            Shape::Sphere { radius, .. } => 4.0 * PI * radius * radius,
-            Shape::Quad { edge1, edge2, .. } => edge1.cross(edge2).length(),
-            Shape::Disk { radius, .. } => PI * radius * radius,
-            Shape::Triangle { v } => 0.5 * (v[1] - v[0]).cross(v[2] - v[0]).length(),
-        }
-    }
-
-    /// A uniformly distributed point on the surface (density `1/area`).
-    pub fn sample_point(&self, u: [f64; 2]) -> DVec3 {
-        match *self {
-            Shape::Sphere { center, radius } => {
-                center + radius * crate::warp::square_to_uniform_sphere(u)
-            }
-            Shape::Quad {
-                corner,
-                edge1,
-                edge2,
-            } => corner + u[0] * edge1 + u[1] * edge2,
-            Shape::Disk {
-                center,
-                normal,
-                radius,
-            } => {
-                let d = square_to_uniform_disk(u);
-                let f = Frame::new(normal);
-                center + radius * (d.x * f.s + d.y * f.t)
-            }
-            Shape::Triangle { v } => {
-                let b = square_to_uniform_triangle(u);
-                b[0] * v[0] + b[1] * v[1] + (1.0 - b[0] - b[1]) * v[2]
-            }
-        }
-    }
-
-    /// The unit normal of a flat shape (quad, disk, triangle); `None` for a sphere.
-    pub fn flat_normal(&self) -> Option<DVec3> {
-        match *self {
-            Shape::Sphere { .. } => None,
-            Shape::Quad { edge1, edge2, .. } => Some(edge1.cross(edge2).normalize()),
-            Shape::Disk { normal, .. } => Some(normal),
-            Shape::Triangle { v } => Some((v[1] - v[0]).cross(v[2] - v[0]).normalize()),
-        }
-    }
-
-    /// A uniformly distributed point on the surface and its normal (density `1/area`).
-    pub fn sample_area(&self, u: [f64; 2]) -> (DVec3, DVec3) {
-        let p = self.sample_point(u);
-        let normal = match *self {
-            Shape::Sphere { center, radius } => (p - center) / radius,
-            _ => self
-                .flat_normal()
-                .expect("every shape but the sphere is flat"),
-        };
-        (p, normal)
-    }
-
-    /// Whether the shape's parameters describe a real surface (positive size, finite values).
-    pub fn is_valid(&self) -> bool {
-        self.area() > 0.0
-            && self.area().is_finite()
-            && match *self {
-                Shape::Disk { normal, .. } => (normal.length() - 1.0).abs() < 1e-9,
-                _ => true,
-            }
-    }
 }

@@ -1,4 +1,4 @@
-//! Stateless integer hashes: the randomness behind every sampler.
+//! Stateless integer hashes: the randomness behind every sampler and stream key.
 //!
 //! Each sampler draws its random numbers as pure functions of `(seed, index, dimension)`, so any
 //! point can be computed on any thread in any order. The functions here are the building blocks.

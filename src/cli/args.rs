@@ -1,0 +1,112 @@
+//! The argument groups several commands share, each declared once and flattened where used.
+
+use mcint::estimate::Integrator;
+use mcint::experiment::functions::{Family, FunctionError, TestFunction};
+use mcint::sampler::{AnySampler, SamplerKind, Scramble};
+use std::error::Error;
+
+/// The design: sampler, randomization and seed.
+#[derive(Debug, clap::Args)]
+pub struct SamplerArgs {
+    /// Sampler: uniform, stratified, lhs, sobol or halton.
+    #[arg(long, default_value = "sobol", value_name = "NAME")]
+    pub sampler: SamplerKind,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    pub seed: u64,
+    /// Randomization of sobol/halton: none, owen (sobol, default) or permute (halton, default).
+    #[arg(long, value_name = "NAME")]
+    pub scramble: Option<Scramble>,
+}
+
+impl SamplerArgs {
+    /// The scramble asked for, else the sampler's default.
+    pub fn scramble(&self) -> Option<Scramble> {
+        self.scramble.or(self.sampler.default_scramble())
+    }
+
+    /// The design of `n` points in `dim` dimensions.
+    pub fn build(&self, dim: usize, n: u64) -> Result<AnySampler, Box<dyn Error>> {
+        Ok(self
+            .sampler
+            .build_scrambled(dim, n, self.seed, self.scramble())?)
+    }
+}
+
+/// An estimate: points per replicate (default `SAMPLES`), the design, replicates, and output.
+#[derive(Debug, clap::Args)]
+pub struct EstimateArgs<const SAMPLES: u64> {
+    /// Points per replicate.
+    #[arg(long, default_value_t = SAMPLES, value_name = "N")]
+    pub samples: u64,
+    #[command(flatten)]
+    pub design: SamplerArgs,
+    /// Independent randomizations (default 1 for uniform, 16 for the other samplers).
+    #[arg(long, value_name = "R")]
+    pub replicates: Option<u32>,
+    #[command(flatten)]
+    pub output: JsonArg,
+}
+
+impl<const SAMPLES: u64> EstimateArgs<SAMPLES> {
+    /// The integrator of this design.
+    pub fn integrator(&self) -> Integrator {
+        let d = &self.design;
+        let mut i = Integrator::new(d.sampler, self.samples).seed(d.seed);
+        if let Some(s) = d.scramble {
+            i = i.scramble(s);
+        }
+        if let Some(r) = self.replicates {
+            i = i.replicates(r);
+        }
+        i
+    }
+}
+
+/// `--json`.
+#[derive(Debug, clap::Args)]
+pub struct JsonArg {
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A test function's dimension and parameters.
+#[derive(Debug, clap::Args)]
+pub struct FunctionArgs {
+    /// Test functions: the dimension.
+    #[arg(long, default_value_t = 2, value_name = "D")]
+    pub dim: usize,
+    /// Test functions: a, one value for every dimension or D comma-separated values (default:
+    /// oscillatory 1, product-peak 5, corner-peak 1, gaussian 3, continuous 2, discontinuous 1).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_name = "A"
+    )]
+    pub a: Vec<f64>,
+    /// Test functions: u (offsets in [0, 1]), one value or D values (default 0.5).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_name = "U"
+    )]
+    pub u: Vec<f64>,
+}
+
+impl FunctionArgs {
+    /// The test function of `family` with these parameters; errors name the flag.
+    pub fn function(&self, family: Family) -> Result<TestFunction, String> {
+        TestFunction::new(family, self.dim, &self.a, &self.u).map_err(|e| {
+            let flag = match e {
+                FunctionError::ZeroDimension | FunctionError::DimensionTooLarge { .. } => "--dim",
+                FunctionError::ParameterLength { name: "u", .. } => "--u",
+                FunctionError::BadParameter { name: "u", .. } => "--u",
+                _ => "--a",
+            };
+            format!("{flag}: {e}")
+        })
+    }
+}

@@ -1,0 +1,54 @@
+//! Lambertian materials, optionally emissive.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// A Lambertian (ideal diffuse) material of reflectance `ρ`, optionally emitting constant
+/// radiance: BRDF `f = ρ/π`, so that with cosine sampling (`p = cos θ/π`) a bounce carries
+/// `f cos θ / p = ρ`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Reflectance `ρ` per channel, in `[0, 1]`.
+    pub albedo: DVec3,
+    /// Emitted radiance (black for none).
+    #[serde(default)]
+    pub emission: DVec3,
+    /// Emit from both faces (default: only the face the normal points to).
+    #[serde(default)]
+    pub two_sided: bool,
+}
+
+/// Why a material is invalid.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MaterialError {
+    /// Albedo outside `[0, 1]` (or NaN) in some channel: energy would not be conserved.
+    #[error("albedo must lie in [0, 1] in every channel (got {0})")]
+    Albedo(DVec3),
+    /// Emission negative, NaN or infinite in some channel.
+    #[error("emission must be finite and ≥ 0 in every channel (got {0})")]
+    Emission(DVec3),
+}
+
+impl Material {
+    /// Whether the material emits.
+    #[inline]
+    pub fn emits(&self) -> bool {
+        self.emission.max_element() > 0.0
+    }
+
+    /// Checks the ranges: albedo in `[0, 1]`, emission finite and `≥ 0`.
+    ///
+    /// # Errors
+    /// [`MaterialError`] naming the offending value.
+    pub fn check(&self) -> Result<(), MaterialError> {
+        if !(self.albedo.cmpge(DVec3::ZERO).all() && self.albedo.cmple(DVec3::ONE).all()) {
+            return Err(MaterialError::Albedo(self.albedo));
+        }
+        if !(self.emission.is_finite() && self.emission.cmpge(DVec3::ZERO).all()) {
+            return Err(MaterialError::Emission(self.emission));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,177 @@
+//! What to render and how: image size, samples, depth, sampler, direct-light strategy, outputs.
+
+use crate::name::UnknownName;
+use crate::sampler::{SamplerError, SamplerKind, Scramble};
+use std::fmt;
+use std::str::FromStr;
+
+/// How direct light is estimated at each path vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightStrategy {
+    /// Cosine-weighted BSDF sampling only: emitters count when a path hits them.
+    Bsdf,
+    /// Light sampling only (next-event estimation with a shadow ray).
+    Light,
+    /// Both, weighted by the balance heuristic.
+    Mis,
+}
+
+impl LightStrategy {
+    /// Every strategy, in the order the CLI lists them.
+    pub const ALL: [LightStrategy; 3] = [
+        LightStrategy::Bsdf,
+        LightStrategy::Light,
+        LightStrategy::Mis,
+    ];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightStrategy::Bsdf => "bsdf",
+            LightStrategy::Light => "light",
+            LightStrategy::Mis => "mis",
+        }
+    }
+}
+
+impl fmt::Display for LightStrategy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl FromStr for LightStrategy {
+    type Err = UnknownName;
+
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        crate::name::parse("strategy", s, &LightStrategy::ALL, LightStrategy::name)
+    }
+}
+
+/// What to render.
+///
+/// # Example
+/// ```
+/// use mcint::render::RenderOptions;
+/// use mcint::sampler::SamplerKind;
+///
+/// let opts = RenderOptions { sampler: SamplerKind::Halton, ..RenderOptions::new(64, 64, 16) };
+/// assert_eq!((opts.max_depth, opts.terms), (7, false));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Bounces: the series keeps `R⁰ … R^max_depth`.
+    pub max_depth: u32,
+    /// The sampler for every 2-D pair.
+    pub sampler: SamplerKind,
+    /// Its randomization (`None`: the sampler's default).
+    pub scramble: Option<Scramble>,
+    /// The seed.
+    pub seed: u64,
+    /// Direct-light estimation.
+    pub strategy: LightStrategy,
+    /// Russian roulette from path vertex `k` on (`Some(k)`; the camera ray's hit is vertex 1):
+    /// after the BSDF sample there, the path goes on with probability `q = min(0.95, max β)`
+    /// and weight `1/q` (unbiased). `Some(5)` is Mitsuba 3's default (`rr_depth = 5`).
+    pub russian_roulette: Option<u32>,
+    /// Also return the per-pixel standard-error image.
+    pub std_error: bool,
+    /// Also return each term `Rᵏ Le` as its own image.
+    pub terms: bool,
+}
+
+impl RenderOptions {
+    /// A `width × height` image at `spp` samples per pixel: 7 bounces, Owen-scrambled Sobol,
+    /// seed 0, MIS, no roulette, the image alone.
+    pub fn new(width: u32, height: u32, spp: u32) -> Self {
+        RenderOptions {
+            width,
+            height,
+            spp,
+            max_depth: 7,
+            sampler: SamplerKind::Sobol,
+            scramble: None,
+            seed: 0,
+            strategy: LightStrategy::Mis,
+            russian_roulette: None,
+            std_error: false,
+            terms: false,
+        }
+    }
+}
+
+impl RenderOptions {
+    /// The most memory a render may take: 8 GiB for its images and every worker's buffers.
+    pub const MAX_BYTES: u64 = 8 << 30;
+
+    /// The bytes a render with these options takes on `threads` workers: 24 per pixel for each
+    /// requested image (the terms are `max_depth + 1` images), and per worker one pixel's sample
+    /// tables (16 bytes per sample and dimension pair), path states and per-sample terms.
+    pub fn memory(&self, threads: usize) -> u64 {
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let terms = u64::from(self.max_depth) + 1;
+        let images = 1 + u64::from(self.std_error) + if self.terms { terms } else { 0 };
+        let pairs = super::pixel_samples::pairs(self.max_depth) as u64;
+        let per_worker = u64::from(self.spp) * (16 * pairs + 24 * terms + 320);
+        pixels
+            .saturating_mul(24 * images)
+            .saturating_add(per_worker.saturating_mul(threads as u64))
+    }
+
+    /// Checks the options before any work: a non-empty image, a design the sampler accepts,
+    /// and memory within [`Self::MAX_BYTES`] on `threads` workers.
+    ///
+    /// # Errors
+    /// [`RenderError`].
+    pub fn check(&self, threads: usize) -> Result<(), RenderError> {
+        if self.width == 0 || self.height == 0 || self.spp == 0 {
+            return Err(RenderError::Empty);
+        }
+        self.sampler
+            .build_scrambled(
+                2,
+                u64::from(self.spp),
+                0,
+                self.scramble.or(self.sampler.default_scramble()),
+            )
+            .map_err(RenderError::Sampler)?;
+        let bytes = self.memory(threads);
+        if bytes > Self::MAX_BYTES {
+            return Err(RenderError::TooLarge {
+                bytes,
+                max: Self::MAX_BYTES,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Why a render cannot start.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// Zero width, height or spp.
+    #[error("width, height and spp must be at least 1")]
+    Empty,
+    /// The sampler rejects the per-pixel design (e.g. stratified needs `spp = m²`).
+    #[error("per-pixel 2-D designs of spp points: {0}")]
+    Sampler(SamplerError),
+    /// The render would need more memory than allowed.
+    #[error(
+        "the render needs {:.1} GiB for its images and sample buffers, above the limit of {:.0} GiB; lower the size, spp or depth, or ask for fewer outputs",
+        *bytes as f64 / (1u64 << 30) as f64,
+        *max as f64 / (1u64 << 30) as f64
+    )]
+    TooLarge {
+        /// The bytes needed.
+        bytes: u64,
+        /// The limit.
+        max: u64,
+    },
+}

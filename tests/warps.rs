@@ -184,3 +184,98 @@ fn fixed_points_and_unit_directions() {
     assert!((f.to_local(f.to_world(v)) - v).length() < 1e-12);
     assert!((f.to_world(DVec3::Z) - f.n).length() < 1e-12);
 }
+
+/// The warps as `rand` distributions, sampled from a seeded `SmallRng`, pass the same
+/// chi-square harness against their own `pdf`; and `rand_distr`'s `UnitSphere`, `UnitDisc`
+/// and `UnitCircle` pass it against the uniform densities of this crate (the harness and the
+/// densities agree with an independent implementation). Eleven tests, Šidák-corrected to a
+/// family-wise α = 0.01.
+#[test]
+fn rand_distributions_follow_their_pdfs_and_agree_with_rand_distr() {
+    use rand::distr::Distribution;
+    use rand::{SeedableRng, rngs::SmallRng};
+    let test = ChiSquareTest::new([16, 32], N).in_family_of(11);
+    let planar = ChiSquareTest {
+        bins: [24, 24],
+        ..test
+    };
+    let mut rng = SmallRng::seed_from_u64(2026);
+    let mut draw = |d: &dyn Fn(&mut SmallRng) -> DVec3| -> Vec<DVec3> {
+        (0..N).map(|_| d(&mut rng)).collect()
+    };
+    let cone = UniformCone::new(COS_MAX).unwrap();
+    let power = CosinePower::new(POWER).unwrap();
+    let spherical: Vec<(&str, Vec<DVec3>, Box<dyn Fn(DVec3) -> f64>)> = vec![
+        (
+            "UniformSphere",
+            draw(&|r| UniformSphere.sample(r)),
+            Box::new(|w| UniformSphere.pdf(w)),
+        ),
+        (
+            "UniformHemisphere",
+            draw(&|r| UniformHemisphere.sample(r)),
+            Box::new(|w| UniformHemisphere.pdf(w)),
+        ),
+        (
+            "CosineHemisphere",
+            draw(&|r| CosineHemisphere.sample(r)),
+            Box::new(|w| CosineHemisphere.pdf(w)),
+        ),
+        (
+            "CosinePower",
+            draw(&|r| power.sample(r)),
+            Box::new(move |w| power.pdf(w)),
+        ),
+        (
+            "UniformCone",
+            draw(&|r| cone.sample(r)),
+            Box::new(move |w| cone.pdf(w)),
+        ),
+        (
+            "rand_distr::UnitSphere",
+            draw(&|r| DVec3::from_array(rand_distr::UnitSphere.sample(r))),
+            Box::new(uniform_sphere_pdf),
+        ),
+    ];
+    for (name, points, pdf) in spherical {
+        let o = test.spherical_samples(points, pdf);
+        assert!(o.passed, "{name}: {o}");
+    }
+    let mut rng = SmallRng::seed_from_u64(2027);
+    let disk: Vec<DVec2> = (0..N).map(|_| UniformDisk.sample(&mut rng)).collect();
+    let theirs: Vec<DVec2> = (0..N)
+        .map(|_| DVec2::from_array(rand_distr::UnitDisc.sample(&mut rng)))
+        .collect();
+    let tri: Vec<DVec2> = (0..N)
+        .map(|_| DVec2::from_array(UniformTriangle.sample(&mut rng)))
+        .collect();
+    let (lo, hi) = (DVec2::splat(-1.0), DVec2::ONE);
+    for (name, points) in [("UniformDisk", disk), ("rand_distr::UnitDisc", theirs)] {
+        let o = planar.planar_samples(points, |x| UniformDisk.pdf(x), lo, hi);
+        assert!(o.passed, "{name}: {o}");
+    }
+    let o = planar.planar_samples(tri, |b| UniformTriangle.pdf([b.x, b.y]), DVec2::ZERO, hi);
+    assert!(o.passed, "UniformTriangle: {o}");
+    // The unit circle is the boundary of the disk: its angle is uniform. Binned in φ alone (one
+    // bin spanning cos θ ∈ [−1, 1]), its density over the harness's (cos θ, φ) parameters is
+    // 1/(2π) in φ spread over a cos θ range of width 2.
+    let circle: Vec<DVec3> = (0..N)
+        .map(|_| {
+            let [x, y] = rand_distr::UnitCircle.sample(&mut rng);
+            DVec3::new(x, y, 0.0)
+        })
+        .collect();
+    let ring = ChiSquareTest {
+        bins: [1, 64],
+        ..test
+    };
+    let o = ring.spherical_samples(circle, |_| 0.25 / std::f64::consts::PI);
+    assert!(o.passed && o.stray == 0, "rand_distr::UnitCircle: {o}");
+    // And the harness rejects a distribution judged against another's density.
+    let wrong: Vec<DVec3> = (0..N).map(|_| CosineHemisphere.sample(&mut rng)).collect();
+    assert!(
+        !test
+            .spherical_samples(wrong, |w| UniformHemisphere.pdf(w))
+            .passed
+    );
+}

@@ -140,7 +140,7 @@ pub fn discrepancy(
     if dim == 0 || points.is_empty() {
         return Err(DiscrepancyError::Empty);
     }
-    if points.len() % dim != 0 {
+    if !points.len().is_multiple_of(dim) {
         return Err(DiscrepancyError::RaggedPoints {
             len: points.len(),
             dim,

@@ -157,6 +157,20 @@ fn converge_writes_a_plot_and_consistent_csv_json_and_text() {
     let samplers = json["samplers"].as_array().unwrap();
     assert_eq!(samplers.len(), 2);
     let csv_text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = csv_text.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        header,
+        [
+            "sampler",
+            "requested",
+            "samples",
+            "rmse",
+            "mean_std_error",
+            "slope",
+            "slope_std_error",
+            "theory_slope"
+        ]
+    );
     let csv_rows: Vec<Vec<&str>> = csv_text
         .lines()
         .skip(1)
@@ -181,13 +195,13 @@ fn converge_writes_a_plot_and_consistent_csv_json_and_text() {
             k += 1;
             assert_eq!(c[0], name);
             assert_eq!(
-                c[1].parse::<u64>().unwrap(),
+                c[2].parse::<u64>().unwrap(),
                 row["samples"].as_u64().unwrap()
             );
             let rmse = row["rmse"].as_f64().unwrap();
-            assert_eq!(c[2].parse::<f64>().unwrap(), rmse);
+            assert_eq!(c[3].parse::<f64>().unwrap(), rmse);
             assert_eq!(
-                c[3].parse::<f64>().unwrap(),
+                c[4].parse::<f64>().unwrap(),
                 row["mean_std_error"].as_f64().unwrap()
             );
             assert!(
@@ -259,7 +273,7 @@ fn bad_converge_options_get_one_line() {
         ),
         (
             &["converge", "--out", "x.png", "--replicates", "1"][..],
-            "at least 2",
+            "--replicates: a study needs between 2 and 65536 replicates",
         ),
         (
             &["converge", "--out", "x.gif", "--max-samples", "32"][..],
@@ -271,7 +285,7 @@ fn bad_converge_options_get_one_line() {
         ),
         (
             &["variance", "--replicates", "1"][..],
-            "at least 2 replicates",
+            "--replicates: a variance table needs between 2 and 65536 replicates",
         ),
     ] {
         let o = mcint(args);

@@ -400,6 +400,7 @@ fn stratified_and_qmc_pixel_errors_fall_faster_than_iid() {
                     .sum::<f64>()
                     / exact.len() as f64;
                 ConvergenceRow {
+                    requested: u64::from(spp),
                     samples: u64::from(spp),
                     rmse: mse.sqrt(),
                     mean_std_error: 0.0,

@@ -205,7 +205,8 @@ fn rand_distributions_follow_their_pdfs_and_agree_with_rand_distr() {
     };
     let cone = UniformCone::new(COS_MAX).unwrap();
     let power = CosinePower::new(POWER).unwrap();
-    let spherical: Vec<(&str, Vec<DVec3>, Box<dyn Fn(DVec3) -> f64>)> = vec![
+    type Density = Box<dyn Fn(DVec3) -> f64>;
+    let spherical: Vec<(&str, Vec<DVec3>, Density)> = vec![
         (
             "UniformSphere",
             draw(&|r| UniformSphere.sample(r)),

@@ -131,21 +131,20 @@ fn integrate_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResu
     Ok(())
 }
 
-/// The centered discrepancy of 4096 scrambled Sobol points in d = 4: ms per call (all threads).
-fn discrepancy_row(rows: &mut Vec<Row>) -> CliResult {
+/// The centered discrepancy of 4096 scrambled Sobol points in d = 4: ms per call, on one and
+/// on all threads.
+fn discrepancy_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
     let s = SamplerKind::Sobol.build(4, 4096, 1)?;
     let mut pts = vec![0.0; 4 * 4096];
     s.fill(0, &mut pts);
-    let secs = best_of(|| {
-        black_box(discrepancy(&pts, 4, DiscrepancyKind::Centered).ok());
-    });
-    rows.push(row(
-        "discrepancy-cd-4096",
-        "sobol",
-        4,
-        rayon::current_num_threads(),
-        secs * 1e3,
-    ));
+    for &(threads, ref pool) in pools {
+        let secs = pool.install(|| {
+            best_of(|| {
+                black_box(discrepancy(&pts, 4, DiscrepancyKind::Centered).ok());
+            })
+        });
+        rows.push(row("discrepancy-cd-4096", "sobol", 4, threads, secs * 1e3));
+    }
     Ok(())
 }
 
@@ -219,7 +218,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             ns_per_unit: secs * 1e9 / n as f64,
         });
     }
-    discrepancy_row(&mut rows)?;
+    discrepancy_rows(&mut rows, &pools)?;
     integrate_rows(&mut rows, &pools)?;
     render_rows(&mut rows, &pools)?;
     if dots {

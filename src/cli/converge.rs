@@ -3,6 +3,7 @@
 use super::CliResult;
 use super::args::JsonArg;
 use super::problem::ProblemArgs;
+use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
 use mcint::experiment::problem::Problem;
 use mcint::sampler::SamplerKind;
@@ -127,7 +128,7 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     )
     .map_err(|e| {
         let flag = match e {
-            ConvergenceError::TooFewReplicates(_) => "--replicates",
+            ConvergenceError::Replicates(_) => "--replicates",
             ConvergenceError::NoSamplers => "--samplers",
             _ => "--min-samples/--max-samples",
         };
@@ -141,7 +142,14 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         &args.out,
         args.csv.as_deref(),
         quiet,
-    )?;
+    )
+    .map_err(|e| match e.downcast_ref::<ConvergenceError>() {
+        Some(
+            ConvergenceError::TooFewSizes { .. }
+            | ConvergenceError::Integrate(IntegrateError::Sampler(_)),
+        ) => format!("--min-samples/--max-samples: {e}").into(),
+        _ => e,
+    })?;
     if args.output.json {
         let out = Output {
             problem: &problem.name,
@@ -163,15 +171,13 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         );
         print_table(&curves);
         let dim = problem.estimator.dim();
-        if curves.iter().any(|c| {
-            c.sampler == SamplerKind::Stratified
-                && study_design
-                    .sizes(c.sampler, dim)
-                    .iter()
-                    .any(|&n| !n.is_power_of_two())
-        }) {
+        if curves
+            .iter()
+            .flat_map(|c| &c.rows)
+            .any(|r| r.samples != r.requested)
+        {
             println!(
-                "\n(stratified: N is the largest m^{dim} not above each requested N, shown in its rows)"
+                "\n(stratified: each N is the largest m^{dim} not above the N asked for; the fits and theory use the N shown)"
             );
         }
         if !quiet {

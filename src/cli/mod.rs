@@ -5,6 +5,7 @@ mod args;
 mod bench;
 mod converge;
 mod demo;
+mod discrepancy;
 mod figures;
 mod integrate;
 mod irradiance;
@@ -43,6 +44,8 @@ pub struct Cli {
 enum Command {
     /// Write a point set as CSV (one point per line) or JSON.
     Points(points::Args),
+    /// A discrepancy of a point set (scipy.stats.qmc.discrepancy's definitions).
+    Discrepancy(discrepancy::Args),
     /// Estimate π from the fraction of points of the unit square inside the quarter circle.
     Pi(pi::Args),
     /// Integrate a test function with a closed-form answer over the unit cube.
@@ -104,6 +107,7 @@ pub fn run(cli: Cli, given: &[String]) -> CliResult {
     let quiet = cli.quiet;
     match cli.command {
         Command::Points(a) => points::run(a),
+        Command::Discrepancy(a) => discrepancy::run(a),
         Command::Pi(a) => pi::run(a),
         Command::Integrate(a) => integrate::run(a),
         Command::Merge(a) => merge::run(a),
@@ -136,10 +140,10 @@ pub fn report_parse_error(e: clap::Error) -> ExitCode {
             let first = text.lines().next().unwrap_or("invalid arguments");
             let first = first.strip_prefix("error: ").unwrap_or(first);
             let mut message = first.trim_end_matches(':').to_owned();
-            if let Some(ContextValue::Strings(missing)) = e.get(ContextKind::InvalidArg) {
-                if e.kind() == ErrorKind::MissingRequiredArgument {
-                    message = format!("missing required arguments: {}", missing.join(", "));
-                }
+            if let Some(ContextValue::Strings(missing)) = e.get(ContextKind::InvalidArg)
+                && e.kind() == ErrorKind::MissingRequiredArgument
+            {
+                message = format!("missing required arguments: {}", missing.join(", "));
             }
             // clap puts the list of valid values for an enum on a later line; keep it.
             if let Some(valid) = text
@@ -151,11 +155,11 @@ pub fn report_parse_error(e: clap::Error) -> ExitCode {
                     valid.trim_end_matches(']')
                 ));
             }
-            let usage = text
-                .lines()
-                .find_map(|l| l.trim().strip_prefix("Usage: mcint "))
-                .and_then(|u| u.split_whitespace().next())
-                .filter(|c| !c.starts_with('[') && !c.starts_with('-'))
+            // The subcommand the user named, if any: its help lists every option.
+            let command = <Cli as clap::CommandFactory>::command();
+            let usage = std::env::args()
+                .skip(1)
+                .find(|a| command.find_subcommand(a).is_some())
                 .map_or("mcint --help".to_owned(), |c| format!("mcint {c} --help"));
             eprintln!("error: {message} (see {usage})");
             ExitCode::from(2)

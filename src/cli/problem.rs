@@ -2,7 +2,7 @@
 
 use super::args::FunctionArgs;
 use super::irradiance::IrradianceArgs;
-use mcint::experiment::problem::{DEFAULT_PIXEL, Problem, ProblemKind, ProblemSpec};
+use mcint::experiment::problem::{DEFAULT_PIXEL, Problem, ProblemError, ProblemKind, ProblemSpec};
 
 /// `I,J` as a pixel.
 fn pixel(s: &str) -> Result<[u32; 2], String> {
@@ -93,6 +93,13 @@ impl ProblemArgs {
             ProblemKind::Irradiance => ProblemSpec::Irradiance(self.irradiance.problem()?),
             ProblemKind::Function(family) => ProblemSpec::Function(self.function.function(family)?),
         };
-        Ok(spec.resolve()?)
+        spec.resolve().map_err(|e| {
+            let flag = match e {
+                ProblemError::Pixel { .. } => "--pixel",
+                ProblemError::NonFinite { .. } => "--a/--u",
+                _ => "--problem",
+            };
+            format!("{flag}: {e}").into()
+        })
     }
 }

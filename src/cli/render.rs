@@ -111,17 +111,16 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         check_image_path(path).map_err(|e| format!("{flag}: {e}"))?;
     }
     super::output::check_distinct(&outputs)?;
-    if let Some(r) = &args.reference {
-        if let Some((flag, _)) = outputs
+    if let Some(r) = &args.reference
+        && let Some((flag, _)) = outputs
             .iter()
             .find(|(_, p)| super::output::canonical(p) == super::output::canonical(r))
-        {
-            return Err(format!(
-                "--reference {} is also the {flag} output; write the new render elsewhere",
-                r.display()
-            )
-            .into());
-        }
+    {
+        return Err(format!(
+            "--reference {} is also the {flag} output; write the new render elsewhere",
+            r.display()
+        )
+        .into());
     }
     let reference = args
         .reference

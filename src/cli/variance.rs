@@ -4,7 +4,7 @@ use super::CliResult;
 use super::args::JsonArg;
 use super::problem::ProblemArgs;
 use mcint::experiment::problem::Problem;
-use mcint::experiment::variance::{VarianceRow, variance_table};
+use mcint::experiment::variance::{VarianceError, VarianceRow, variance_table};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -98,7 +98,12 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         args.replicates,
         args.seed,
         args.csv.as_deref(),
-    )?;
+    )
+    .map_err(|e| match e.downcast_ref::<VarianceError>() {
+        Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
+        Some(VarianceError::Evaluations(_)) => format!("--samples: {e}").into(),
+        _ => e,
+    })?;
     if args.output.json {
         let out = Output {
             problem: &problem.name,

@@ -32,6 +32,8 @@ const CHUNK: u64 = 4096;
 const BLOCK: usize = 256;
 /// Replicates of a randomized design when none are asked for.
 pub const DEFAULT_REPLICATES: u32 = 16;
+/// The most replicates of one integration: `2^20`.
+pub const MAX_REPLICATES: u32 = 1 << 20;
 
 /// What to do with NaN or infinite integrand values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -171,8 +173,9 @@ impl Integrator {
     /// The replicate count after defaults, checked against the design.
     ///
     /// # Errors
-    /// [`IntegrateError::Replicates`] for 0 replicates, fewer than 2 for a randomized design
-    /// other than iid, or more than 1 for a deterministic sequence.
+    /// [`IntegrateError::Replicates`] for 0 replicates or more than [`MAX_REPLICATES`], fewer
+    /// than 2 for a randomized design other than iid, or more than 1 for a deterministic
+    /// sequence.
     pub fn resolved_replicates(&self) -> Result<u32, IntegrateError> {
         let iid = self.sampler == SamplerKind::Uniform;
         let r = self.replicates.unwrap_or(if iid || !self.randomized() {
@@ -182,6 +185,10 @@ impl Integrator {
         });
         let reason = if r == 0 {
             Some("at least 1 is needed")
+        } else if r > MAX_REPLICATES {
+            Some(
+                "at most 2^20 (1048576) replicates: more add nothing to an interval, and each keeps its own sampler",
+            )
         } else if !self.randomized() && r > 1 {
             Some("an unscrambled sequence gives the same points every time; use 1, or a scramble")
         } else if self.randomized() && !iid && r < 2 {

@@ -27,7 +27,9 @@ pub use antithetic::Antithetic;
 pub use control_variate::ControlVariate;
 pub use error::IntegrateError;
 pub use integral::{Integral, Unit};
-pub use integrator::{DEFAULT_REPLICATES, Integrator, NonFinitePolicy, evaluate_design};
+pub use integrator::{
+    DEFAULT_REPLICATES, Integrator, MAX_REPLICATES, NonFinitePolicy, evaluate_design,
+};
 pub use interval::Estimate;
 pub use mean_var::MeanVar;
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};

@@ -34,9 +34,21 @@ pub enum ConvergenceError {
         /// The largest N.
         max: u64,
     },
-    /// Fewer than 2 replicates: no RMSE spread.
-    #[error("an RMSE needs at least 2 replicates per N (got {0})")]
-    TooFewReplicates(u32),
+    /// Fewer than 2 replicates (no RMSE spread), or more than [`MAX_STUDY_REPLICATES`].
+    #[error("a study needs between 2 and 65536 replicates per N (got {0})")]
+    Replicates(u32),
+    /// A sampler has fewer than two design sizes in the range: no slope.
+    #[error(
+        "{sampler} in {dim}-D has {sizes} design size(s) in the range (a slope needs 2); widen the range of N"
+    )]
+    TooFewSizes {
+        /// The sampler.
+        sampler: SamplerKind,
+        /// The dimension.
+        dim: usize,
+        /// Its sizes in the range.
+        sizes: usize,
+    },
     /// No samplers.
     #[error("at least one sampler is needed")]
     NoSamplers,
@@ -45,10 +57,16 @@ pub enum ConvergenceError {
     Integrate(#[from] IntegrateError),
 }
 
+/// The most replicates per size of a study (and per method of a variance table): `2^16`.
+pub const MAX_STUDY_REPLICATES: u32 = 1 << 16;
+
 /// One point of a convergence curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConvergenceRow {
-    /// Points per design (for the stratified sampler the largest `m^d` not above the target).
+    /// The N asked for (a power of two times the smallest N).
+    pub requested: u64,
+    /// Points per design: `requested`, except for the stratified sampler, whose grid needs
+    /// `m^d` points: the largest such count not above `requested`.
     pub samples: u64,
     /// Root-mean-square error over the replicates.
     pub rmse: f64,
@@ -63,6 +81,8 @@ pub struct ConvergenceRow {
 pub struct ConvergenceRecord {
     /// The sampler.
     pub sampler: SamplerKind,
+    /// The N asked for.
+    pub requested: u64,
     /// Points per design.
     pub samples: u64,
     /// Root-mean-square error over the replicates.
@@ -84,6 +104,7 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
         .flat_map(|c| {
             c.rows.iter().map(|r| ConvergenceRecord {
                 sampler: c.sampler,
+                requested: r.requested,
                 samples: r.samples,
                 rmse: r.rmse,
                 mean_std_error: r.mean_std_error,
@@ -170,7 +191,8 @@ impl ConvergenceStudy {
     /// `replicates` designs of each size `N = min, 2·min, 4·min, … ≤ max` for each sampler.
     ///
     /// # Errors
-    /// [`ConvergenceError`] for an empty or inverted range, fewer than 2 replicates, no samplers.
+    /// [`ConvergenceError`] for an empty or inverted range, a replicate count outside
+    /// `2..=MAX_STUDY_REPLICATES`, no samplers.
     pub fn new(
         samplers: Vec<SamplerKind>,
         min_samples: u64,
@@ -184,8 +206,8 @@ impl ConvergenceStudy {
                 max: max_samples,
             });
         }
-        if replicates < 2 {
-            return Err(ConvergenceError::TooFewReplicates(replicates));
+        if !(2..=MAX_STUDY_REPLICATES).contains(&replicates) {
+            return Err(ConvergenceError::Replicates(replicates));
         }
         if samplers.is_empty() {
             return Err(ConvergenceError::NoSamplers);
@@ -199,9 +221,11 @@ impl ConvergenceStudy {
         })
     }
 
-    /// The design sizes for `sampler` in `dim` dimensions.
-    pub fn sizes(&self, sampler: SamplerKind, dim: usize) -> Vec<u64> {
-        let mut sizes = Vec::new();
+    /// The design sizes for `sampler` in `dim` dimensions: `(requested, used)` for
+    /// `requested = min, 2·min, … ≤ max`, `used` the stratified sampler's grid count where it
+    /// differs (sizes that round to one already listed, or below 2, are left out).
+    pub fn sizes(&self, sampler: SamplerKind, dim: usize) -> Vec<(u64, u64)> {
+        let mut sizes: Vec<(u64, u64)> = Vec::new();
         let mut n = self.min_samples;
         while n <= self.max_samples {
             let size = if sampler == SamplerKind::Stratified {
@@ -209,8 +233,8 @@ impl ConvergenceStudy {
             } else {
                 n
             };
-            if sizes.last() != Some(&size) && size >= 2 {
-                sizes.push(size);
+            if sizes.last().map(|s| s.1) != Some(size) && size >= 2 {
+                sizes.push((n, size));
             }
             n = match n.checked_mul(2) {
                 Some(next) => next,
@@ -242,6 +266,24 @@ impl ConvergenceStudy {
         progress: impl Fn() + Sync,
     ) -> Result<Vec<SamplerCurve>, ConvergenceError> {
         let dim = est.dim();
+        // Every sampler needs two sizes for a slope, and every size must be buildable:
+        // checked before any work.
+        for &kind in &self.samplers {
+            let sizes = self.sizes(kind, dim);
+            if sizes.len() < 2 {
+                return Err(ConvergenceError::TooFewSizes {
+                    sampler: kind,
+                    dim,
+                    sizes: sizes.len(),
+                });
+            }
+            for (_, n) in sizes {
+                Integrator::new(kind, n)
+                    .seed(self.seed)
+                    .build_sampler(dim, 0)
+                    .map_err(IntegrateError::from)?;
+            }
+        }
         let tasks: Vec<(usize, u64, u32)> = self
             .samplers
             .iter()
@@ -249,18 +291,9 @@ impl ConvergenceStudy {
             .flat_map(|(s, &k)| {
                 self.sizes(k, dim)
                     .into_iter()
-                    .flat_map(move |n| (0..self.replicates).map(move |r| (s, n, r)))
+                    .flat_map(move |(_, n)| (0..self.replicates).map(move |r| (s, n, r)))
             })
             .collect();
-        // Every size of every sampler must be buildable: checked before any work.
-        for &kind in &self.samplers {
-            for n in self.sizes(kind, dim) {
-                Integrator::new(kind, n)
-                    .seed(self.seed)
-                    .build_sampler(dim, 0)
-                    .map_err(IntegrateError::from)?;
-            }
-        }
         let results: Vec<Result<(f64, f64), IntegrateError>> = tasks
             .par_iter()
             .map(|&(s, n, r)| {
@@ -281,11 +314,12 @@ impl ConvergenceStudy {
         let mut k = 0;
         for &sampler in &self.samplers {
             let mut rows = Vec::new();
-            for n in self.sizes(sampler, dim) {
+            for (requested, n) in self.sizes(sampler, dim) {
                 let reps = &results[k..k + self.replicates as usize];
                 k += self.replicates as usize;
                 let r = f64::from(self.replicates);
                 rows.push(ConvergenceRow {
+                    requested,
                     samples: n,
                     rmse: (reps.iter().map(|(e, _)| e * e).sum::<f64>() / r).sqrt(),
                     mean_std_error: reps.iter().map(|(_, s)| s).sum::<f64>() / r,

@@ -286,15 +286,15 @@ pub fn merge(parts: &[(PathBuf, IntegralState)]) -> Result<Merged, StateError> {
                 seed: s.seed,
             });
         }
+        total = total
+            .merge(&s.integral())
+            .ok_or_else(|| StateError::Incompatible { path: path.clone() })?;
         if let Some((other, _)) = parts[..=k].iter().find(|(_, o)| o.integral == s.integral) {
             return Err(StateError::Duplicate {
                 path: path.clone(),
                 other: other.clone(),
             });
         }
-        total = total
-            .merge(&s.integral())
-            .ok_or_else(|| StateError::Incompatible { path: path.clone() })?;
         seeds.push(s.seed);
     }
     Ok(Merged {

@@ -11,6 +11,7 @@
 //! Replicates run in parallel, one task each, with independent seeds: results do not depend on
 //! the number of threads.
 
+use super::convergence::MAX_STUDY_REPLICATES;
 use crate::estimate::{
     Antithetic, BadSample, ControlVariate, IntegrateError, Integrator, MeanVar, NonFinitePolicy,
     PointEstimator, evaluate_design,
@@ -62,6 +63,21 @@ pub struct VarianceRow {
     pub reduction: f64,
 }
 
+/// Why a variance table cannot be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum VarianceError {
+    /// Fewer than 2 replicates or more than [`MAX_STUDY_REPLICATES`].
+    #[error("a variance table needs between 2 and 65536 replicates per method (got {0})")]
+    Replicates(u32),
+    /// Fewer than 4 evaluations per estimate.
+    #[error("a variance table needs at least 4 evaluations per estimate (got {0})")]
+    Evaluations(u64),
+    /// A design cannot be built, or an evaluation failed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+}
+
 /// `(f, g, f + g)` with `g(u) = mean(u)`, for a control variate fitted from three variances.
 struct LinearControl<'a, E: ?Sized>(&'a E);
 
@@ -91,20 +107,21 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
 /// per estimate with `replicates` replicates for every sampler and method.
 ///
 /// # Errors
-/// A sampler that cannot be built at this size (the stratified one uses the largest `m^d` not
-/// above it) or a failing evaluation; fewer than 2 replicates or 4 evaluations.
+/// [`VarianceError`]: a replicate count outside `2..=MAX_STUDY_REPLICATES`, fewer than 4
+/// evaluations, a sampler that cannot be built at this size (checked before any work; the
+/// stratified one uses the largest `m^d` not above it), or a failing evaluation.
 pub fn variance_table(
     est: &(impl PointEstimator + ?Sized),
     exact: f64,
     evaluations: u64,
     replicates: u32,
     seed: u64,
-) -> Result<Vec<VarianceRow>, IntegrateError> {
-    if replicates < 2 || evaluations < 4 {
-        return Err(IntegrateError::Replicates {
-            replicates,
-            reason: "a variance table needs at least 2 replicates of at least 4 evaluations",
-        });
+) -> Result<Vec<VarianceRow>, VarianceError> {
+    if !(2..=MAX_STUDY_REPLICATES).contains(&replicates) {
+        return Err(VarianceError::Replicates(replicates));
+    }
+    if evaluations < 4 {
+        return Err(VarianceError::Evaluations(evaluations));
     }
     let dim = est.dim();
     let mut methods: Vec<(SamplerKind, Method)> = SamplerKind::ALL
@@ -120,17 +137,24 @@ pub fn variance_table(
         _ if kind == SamplerKind::Stratified => Stratified::grid_count_at_most(evaluations, dim),
         _ => evaluations,
     };
+    let integrator = |m: usize| {
+        let (kind, method) = methods[m];
+        // Methods use independent streams of the seed.
+        Integrator::new(kind, points(kind, method)).seed(StreamKey::new(seed).child(m as u64).get())
+    };
+    for m in 0..methods.len() {
+        integrator(m)
+            .build_sampler(dim, 0)
+            .map_err(IntegrateError::from)?;
+    }
     let tasks: Vec<(usize, u32)> = (0..methods.len())
         .flat_map(|m| (0..replicates).map(move |r| (m, r)))
         .collect();
     let estimates: Vec<Result<f64, IntegrateError>> = tasks
         .par_iter()
         .map(|&(m, r)| {
-            let (kind, method) = methods[m];
-            // Methods use independent streams of the seed.
-            let integrator = Integrator::new(kind, points(kind, method))
-                .seed(StreamKey::new(seed).child(m as u64).get());
-            let sampler = integrator.build_sampler(dim, r)?;
+            let method = methods[m].1;
+            let sampler = integrator(m).build_sampler(dim, r)?;
             let policy = NonFinitePolicy::Error;
             Ok(match method {
                 Method::Plain => mean(&evaluate_design(est, &sampler, policy)?.0[0]),

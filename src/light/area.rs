@@ -169,10 +169,10 @@ impl AreaLight {
     /// distance `t` on a point of normal `n` (no intersection needed).
     #[inline]
     pub fn pdf_hit(&self, p: DVec3, w: DVec3, t: f64, n: DVec3) -> f64 {
-        if self.normal.is_none() {
-            if let Some((axis, cos_max)) = self.cone(p) {
-                return uniform_cone_pdf(Frame::new(axis).to_local(w), cos_max);
-            }
+        if self.normal.is_none()
+            && let Some((axis, cos_max)) = self.cone(p)
+        {
+            return uniform_cone_pdf(Frame::new(axis).to_local(w), cos_max);
         }
         t * t / (self.area * n.dot(w).abs())
     }

@@ -66,7 +66,7 @@ fn area(light: &AreaLight, p: DVec3, n: DVec3) -> Option<f64> {
 }
 
 /// `E/L` of a convex polygon of normal `normal` (any length): Lambert's formula after clipping to
-/// the receiver's upper half-space, or 0 from behind a one-sided polygon.
+/// the receiver's upper half-space, or 0 from behind a one-sided polygon and from its plane.
 fn polygon_factor(
     polygon: &[DVec3],
     normal: DVec3,
@@ -74,7 +74,12 @@ fn polygon_factor(
     p: DVec3,
     n: DVec3,
 ) -> Option<f64> {
-    if !faces(normal, polygon[0]) {
+    // From behind a one-sided polygon, or from its own plane (seen edge-on), nothing arrives.
+    let scale = polygon
+        .iter()
+        .fold(p.abs().max_element(), |m, v| m.max(v.abs().max_element()));
+    let edge_on = normal.normalize().dot(p - polygon[0]).abs() <= 1e-12 * scale;
+    if edge_on || !faces(normal, polygon[0]) {
         return Some(0.0);
     }
     Some(lambert(&clip_to_half_space(polygon, p, n), p, n))

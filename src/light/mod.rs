@@ -59,8 +59,8 @@ pub struct LightSample {
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LightError {
-    /// Radiance that is negative, NaN or infinite in some channel.
-    #[error("the radiance must be finite and ≥ 0 in every channel (got {0})")]
+    /// Radiance that is negative, NaN, or above [`MAX_RADIANCE`] in some channel.
+    #[error("the radiance must lie in [0, 1e100] in every channel (got {0})")]
     Radiance(DVec3),
     /// A sky's falloff power that is negative, NaN or infinite.
     #[error("the sky's falloff power must be finite and ≥ 0 (got {0})")]
@@ -70,9 +70,14 @@ pub enum LightError {
     Shape(#[from] ShapeError),
 }
 
-/// Checks a radiance: finite and non-negative in every channel.
+/// The largest radiance a light may emit, `10¹⁰⁰`: estimates divide it by densities and sum it
+/// over up to `2^64` samples, and this keeps every such sum finite (a radiance of `10³⁰⁸` gave
+/// infinite images).
+pub const MAX_RADIANCE: f64 = 1e100;
+
+/// Checks a radiance: in `[0, MAX_RADIANCE]` in every channel.
 fn check_radiance(radiance: DVec3) -> Result<DVec3, LightError> {
-    if radiance.is_finite() && radiance.cmpge(DVec3::ZERO).all() {
+    if radiance.cmpge(DVec3::ZERO).all() && radiance.cmple(DVec3::splat(MAX_RADIANCE)).all() {
         Ok(radiance)
     } else {
         Err(LightError::Radiance(radiance))

@@ -26,8 +26,9 @@ pub enum MaterialError {
     /// Albedo outside `[0, 1]` (or NaN) in some channel: energy would not be conserved.
     #[error("albedo must lie in [0, 1] in every channel (got {0})")]
     Albedo(DVec3),
-    /// Emission negative, NaN or infinite in some channel.
-    #[error("emission must be finite and ≥ 0 in every channel (got {0})")]
+    /// Emission negative, NaN, or above [`MAX_RADIANCE`](crate::light::MAX_RADIANCE) in some
+    /// channel.
+    #[error("emission must lie in [0, 1e100] in every channel (got {0})")]
     Emission(DVec3),
 }
 
@@ -38,7 +39,7 @@ impl Material {
         self.emission.max_element() > 0.0
     }
 
-    /// Checks the ranges: albedo in `[0, 1]`, emission finite and `≥ 0`.
+    /// Checks the ranges: albedo in `[0, 1]`, emission in `[0, 10¹⁰⁰]`.
     ///
     /// # Errors
     /// [`MaterialError`] naming the offending value.
@@ -46,7 +47,8 @@ impl Material {
         if !(self.albedo.cmpge(DVec3::ZERO).all() && self.albedo.cmple(DVec3::ONE).all()) {
             return Err(MaterialError::Albedo(self.albedo));
         }
-        if !(self.emission.is_finite() && self.emission.cmpge(DVec3::ZERO).all()) {
+        let max = DVec3::splat(crate::light::MAX_RADIANCE);
+        if !(self.emission.cmpge(DVec3::ZERO).all() && self.emission.cmple(max).all()) {
             return Err(MaterialError::Emission(self.emission));
         }
         Ok(())

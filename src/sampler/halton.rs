@@ -211,7 +211,7 @@ fn first_primes(count: usize) -> Vec<u64> {
         if primes
             .iter()
             .take_while(|&&p| p * p <= candidate)
-            .all(|&p| candidate % p != 0)
+            .all(|&p| !candidate.is_multiple_of(p))
         {
             primes.push(candidate);
         }
@@ -235,7 +235,7 @@ impl Sampler for Halton {
     }
 
     fn fill(&self, start: u64, out: &mut [f64]) {
-        debug_assert!(out.len() % self.dim == 0);
+        debug_assert!(out.len().is_multiple_of(self.dim));
         debug_assert!(start + (out.len() / self.dim) as u64 <= self.n.max(1));
         for j in 0..self.dim {
             match &self.perms {

@@ -161,7 +161,7 @@ impl Sampler for Sobol {
     }
 
     fn fill(&self, start: u64, out: &mut [f64]) {
-        debug_assert!(out.len() % self.dim == 0);
+        debug_assert!(out.len().is_multiple_of(self.dim));
         match self.dim {
             1 => fill_narrow::<1>(self, start, out),
             2 => fill_narrow::<2>(self, start, out),

@@ -1,0 +1,93 @@
+//! `mcint discrepancy`: scipy's discrepancies of a design's points.
+
+use super::CliResult;
+use super::args::{JsonArg, SamplerArgs};
+use mcint::discrepancy::{DiscrepancyKind, discrepancy};
+use mcint::sampler::Sampler;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Dimension of the points.
+    #[arg(long, value_name = "D")]
+    dim: usize,
+    /// Number of points.
+    #[arg(long, value_name = "N")]
+    samples: u64,
+    #[command(flatten)]
+    design: SamplerArgs,
+    /// CD (centered), WD (wrap-around), MD (mixture) or L2-star, as scipy.stats.qmc names them.
+    #[arg(long, default_value = "CD", value_name = "KIND")]
+    kind: DiscrepancyKind,
+    /// Compute it this many times and report the fastest (for timing).
+    #[arg(long, default_value_t = 1, value_name = "K")]
+    repeat: u32,
+    #[command(flatten)]
+    output: JsonArg,
+}
+
+/// The most points: the double sum costs `n²` pair terms.
+const MAX_POINTS: u64 = 1 << 20;
+
+#[derive(Debug, Serialize)]
+struct Report {
+    kind: String,
+    value: f64,
+    samples: u64,
+    dim: usize,
+    sampler: String,
+    seed: u64,
+    /// The fastest of `repeat` computations, points not included.
+    seconds: f64,
+    threads: usize,
+}
+
+pub fn run(args: Args) -> CliResult {
+    if args.samples > MAX_POINTS {
+        return Err(format!(
+            "--samples: at most {MAX_POINTS} points (the discrepancy costs n² pair terms), got {}",
+            args.samples
+        )
+        .into());
+    }
+    if args.repeat == 0 {
+        return Err("--repeat must be at least 1".into());
+    }
+    let s = args.design.build(args.dim, args.samples)?;
+    let mut points = vec![0.0; args.dim * args.samples as usize];
+    s.fill(0, &mut points);
+    let mut value = f64::NAN;
+    let mut seconds = f64::INFINITY;
+    for _ in 0..args.repeat {
+        let start = Instant::now();
+        value = discrepancy(&points, args.dim, args.kind)?;
+        seconds = seconds.min(super::seconds(start));
+    }
+    let report = Report {
+        kind: args.kind.to_string(),
+        value,
+        samples: args.samples,
+        dim: args.dim,
+        sampler: args.design.sampler.to_string(),
+        seed: args.design.seed,
+        seconds,
+        threads: rayon::current_num_threads(),
+    };
+    if args.output.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!(
+            "{} discrepancy of {} {}-D {} points: {:.12e} ({:.4} s on {} thread{})",
+            report.kind,
+            report.samples,
+            report.dim,
+            report.sampler,
+            report.value,
+            report.seconds,
+            report.threads,
+            if report.threads == 1 { "" } else { "s" }
+        );
+    }
+    Ok(())
+}

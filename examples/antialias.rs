@@ -14,22 +14,16 @@
 //! `antialias.png` in the system's temporary folder (the path is printed). Run with
 //! `cargo run --release --example antialias` from anywhere.
 
-use glam::DVec3;
 use mcint::experiment::edge::EdgeScene;
 use mcint::experiment::scenes::edge;
 use mcint::plot::{Panel, image_grid};
-use mcint::render::{Image, LightStrategy, RenderOptions, render};
+use mcint::render::{LightStrategy, RenderOptions, render};
 use mcint::sampler::SamplerKind;
 
 fn main() {
     let e = EdgeScene::default();
     let scene = edge(&e).expect("a valid scene");
-    let mut exact = Image::new(e.width, e.height);
-    for j in 0..e.height {
-        for i in 0..e.width {
-            exact.pixels[(j * e.width + i) as usize] = DVec3::splat(e.coverage(i, j));
-        }
-    }
+    let exact = e.exact_image();
     let (mut rmse, mut images, mut captions) = (Vec::new(), Vec::new(), Vec::new());
     for sampler in SamplerKind::ALL {
         let opts = RenderOptions {

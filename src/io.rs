@@ -37,6 +37,13 @@ pub enum OutputError {
     },
 }
 
+/// The extension of `path`, lowercased (`"png"` for `a/B.PNG`): how writers pick a format.
+pub fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+}
+
 /// The folder `path` would be written in (`.` for a bare file name).
 fn folder(path: &Path) -> &Path {
     match path.parent() {

@@ -377,10 +377,7 @@ fn edge_pixels_match_their_exact_coverage() {
 fn stratified_and_qmc_pixel_errors_fall_faster_than_iid() {
     let e = EdgeScene::default();
     let scene = edge(&e).unwrap();
-    let exact: Vec<f64> = (0..e.height)
-        .flat_map(|j| (0..e.width).map(move |i| (i, j)))
-        .map(|(i, j)| e.coverage(i, j))
-        .collect();
+    let exact: Vec<f64> = e.exact_image().pixels.iter().map(|p| p.x).collect();
     let slope = |sampler| {
         let rows: Vec<ConvergenceRow> = [4u32, 16, 64, 256]
             .iter()

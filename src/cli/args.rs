@@ -33,6 +33,26 @@ impl SamplerArgs {
     }
 }
 
+/// A point set: its dimension, size and design.
+#[derive(Debug, clap::Args)]
+pub struct PointSetArgs {
+    /// Dimension of the points.
+    #[arg(long, value_name = "D")]
+    pub dim: usize,
+    /// Number of points.
+    #[arg(long, value_name = "N")]
+    pub samples: u64,
+    #[command(flatten)]
+    pub design: SamplerArgs,
+}
+
+impl PointSetArgs {
+    /// The design.
+    pub fn build(&self) -> Result<AnySampler, Box<dyn Error>> {
+        self.design.build(self.dim, self.samples)
+    }
+}
+
 /// An estimate: points per replicate (default `SAMPLES`), the design, replicates, and output.
 #[derive(Debug, clap::Args)]
 pub struct EstimateArgs<const SAMPLES: u64> {

@@ -230,12 +230,7 @@ fn sampler_grid(
 fn antialiasing(args: &Args) -> Written {
     let e = EdgeScene::default();
     let scene = scenes::edge(&e)?;
-    let mut exact = Image::new(e.width, e.height);
-    for j in 0..e.height {
-        for i in 0..e.width {
-            exact.pixels[(j * e.width + i) as usize] = DVec3::splat(e.coverage(i, j));
-        }
-    }
+    let exact = e.exact_image();
     println!("\nantialiasing: the edge scene (exact pixel coverage known), 16 spp:\n");
     let png = args.out.join("antialias.png");
     let rows = sampler_grid(

@@ -1,7 +1,7 @@
 //! `mcint discrepancy`: scipy's discrepancies of a design's points.
 
 use super::CliResult;
-use super::args::{JsonArg, SamplerArgs};
+use super::args::{JsonArg, PointSetArgs};
 use mcint::discrepancy::{DiscrepancyKind, discrepancy};
 use mcint::sampler::Sampler;
 use serde::Serialize;
@@ -9,14 +9,8 @@ use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Dimension of the points.
-    #[arg(long, value_name = "D")]
-    dim: usize,
-    /// Number of points.
-    #[arg(long, value_name = "N")]
-    samples: u64,
     #[command(flatten)]
-    design: SamplerArgs,
+    points: PointSetArgs,
     /// CD (centered), WD (wrap-around), MD (mixture) or L2-star, as scipy.stats.qmc names them.
     #[arg(long, default_value = "CD", value_name = "KIND")]
     kind: DiscrepancyKind,
@@ -44,33 +38,34 @@ struct Report {
 }
 
 pub fn run(args: Args) -> CliResult {
-    if args.samples > MAX_POINTS {
+    let p = &args.points;
+    if p.samples > MAX_POINTS {
         return Err(format!(
             "--samples: at most {MAX_POINTS} points (the discrepancy costs n² pair terms), got {}",
-            args.samples
+            p.samples
         )
         .into());
     }
     if args.repeat == 0 {
         return Err("--repeat must be at least 1".into());
     }
-    let s = args.design.build(args.dim, args.samples)?;
-    let mut points = vec![0.0; args.dim * args.samples as usize];
+    let s = p.build()?;
+    let mut points = vec![0.0; p.dim * p.samples as usize];
     s.fill(0, &mut points);
     let mut value = f64::NAN;
     let mut seconds = f64::INFINITY;
     for _ in 0..args.repeat {
         let start = Instant::now();
-        value = discrepancy(&points, args.dim, args.kind)?;
+        value = discrepancy(&points, p.dim, args.kind)?;
         seconds = seconds.min(super::seconds(start));
     }
     let report = Report {
         kind: args.kind.to_string(),
         value,
-        samples: args.samples,
-        dim: args.dim,
-        sampler: args.design.sampler.to_string(),
-        seed: args.design.seed,
+        samples: p.samples,
+        dim: p.dim,
+        sampler: p.design.sampler.to_string(),
+        seed: p.design.seed,
         seconds,
         threads: rayon::current_num_threads(),
     };

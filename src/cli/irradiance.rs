@@ -9,6 +9,21 @@ use mcint::light::{Light, LightError};
 use mcint::render::{IrradianceError, IrradianceStrategy};
 use std::time::Instant;
 
+/// The options of the lights (clap's argument ids): each light uses some of them.
+pub const LIGHT_FLAGS: [&str; 8] = [
+    "radiance",
+    "power",
+    "center",
+    "radius",
+    "light_normal",
+    "corner",
+    "edge1",
+    "edge2",
+];
+
+/// The options of the receiver and the strategy, which every light uses.
+pub const RECEIVER_FLAGS: [&str; 4] = ["light", "point", "normal", "strategy"];
+
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 enum LightKind {
     Sky,
@@ -95,16 +110,6 @@ impl IrradianceArgs {
 
     /// Refuses options of other lights given on the command line (`given`: clap's ids).
     pub fn refuse_other_lights(&self, given: &[String]) -> Result<(), String> {
-        const LIGHT_FLAGS: [&str; 8] = [
-            "radiance",
-            "power",
-            "center",
-            "radius",
-            "light_normal",
-            "corner",
-            "edge1",
-            "edge2",
-        ];
         match given.iter().find(|g| {
             LIGHT_FLAGS.contains(&g.as_str()) && !self.light_flags().contains(&g.as_str())
         }) {

@@ -1,7 +1,7 @@
 //! `mcint points`: stream a point set to stdout.
 
 use super::CliResult;
-use super::args::SamplerArgs;
+use super::args::PointSetArgs;
 use mcint::sampler::Sampler;
 use std::io::{self, BufWriter, Write};
 
@@ -13,14 +13,8 @@ enum Format {
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Dimension of the points.
-    #[arg(long, value_name = "D")]
-    dim: usize,
-    /// Number of points.
-    #[arg(long, value_name = "N")]
-    samples: u64,
     #[command(flatten)]
-    sampler: SamplerArgs,
+    points: PointSetArgs,
     /// csv: one point per line, comma-separated; json: an array of arrays.
     #[arg(long, value_enum, default_value = "csv")]
     format: Format,
@@ -30,7 +24,7 @@ pub struct Args {
 const BLOCK: usize = 1 << 14;
 
 pub fn run(args: Args) -> CliResult {
-    let sampler = args.sampler.build(args.dim, args.samples)?;
+    let sampler = args.points.build()?;
     let out = io::stdout().lock();
     match write_points(&sampler, args.format, out) {
         Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),

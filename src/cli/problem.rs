@@ -1,7 +1,7 @@
 //! The problem options of `converge` and `variance`: which problem, and its parameters.
 
 use super::args::FunctionArgs;
-use super::irradiance::IrradianceArgs;
+use super::irradiance::{IrradianceArgs, LIGHT_FLAGS, RECEIVER_FLAGS};
 use mcint::experiment::problem::{DEFAULT_PIXEL, Problem, ProblemError, ProblemKind, ProblemSpec};
 
 /// `I,J` as a pixel.
@@ -30,29 +30,8 @@ pub struct ProblemArgs {
     pub irradiance: IrradianceArgs,
 }
 
-/// The options that belong to a problem kind (clap's argument ids).
+/// The options of the test functions (clap's argument ids).
 const FUNCTION_FLAGS: [&str; 3] = ["dim", "a", "u"];
-/// The irradiance options shared by every light.
-const RECEIVER_FLAGS: [&str; 4] = ["light", "point", "normal", "strategy"];
-/// Every problem-specific option.
-const ALL_FLAGS: [&str; 16] = [
-    "dim",
-    "a",
-    "u",
-    "pixel",
-    "light",
-    "point",
-    "normal",
-    "strategy",
-    "radiance",
-    "power",
-    "center",
-    "radius",
-    "light_normal",
-    "corner",
-    "edge1",
-    "edge2",
-];
 
 impl ProblemArgs {
     /// The problem these options describe. `given` holds the options given on the command line:
@@ -68,9 +47,15 @@ impl ProblemArgs {
                 .collect(),
             ProblemKind::Function(_) => FUNCTION_FLAGS.to_vec(),
         };
+        let specific = |g: &str| {
+            FUNCTION_FLAGS.contains(&g)
+                || RECEIVER_FLAGS.contains(&g)
+                || LIGHT_FLAGS.contains(&g)
+                || g == "pixel"
+        };
         if let Some(flag) = given
             .iter()
-            .find(|g| ALL_FLAGS.contains(&g.as_str()) && !applies.contains(&g.as_str()))
+            .find(|g| specific(g) && !applies.contains(&g.as_str()))
         {
             return Err(format!(
                 "--{} does not apply to --problem {}{}",

@@ -10,7 +10,8 @@
 //! pixel sampling gain `n^-3/4` over iid's `n^-1/2`.
 
 use crate::estimate::{BadSample, PointEstimator};
-use glam::DVec2;
+use crate::render::Image;
+use glam::{DVec2, DVec3};
 
 /// The scene: a triangle and a disk in image coordinates, and the image size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +63,17 @@ impl EdgeScene {
         let square = [x0, x0 + 1.0, y0, y0 + 1.0];
         polygon_area(&clip_to_box(&self.triangle, square))
             + disk_box_area(self.center, self.radius, square)
+    }
+
+    /// The exact image: every pixel's coverage, in every channel.
+    pub fn exact_image(&self) -> Image {
+        let mut image = Image::new(self.width, self.height);
+        for j in 0..self.height {
+            for i in 0..self.width {
+                image.pixels[(j * self.width + i) as usize] = DVec3::splat(self.coverage(i, j));
+            }
+        }
+        image
     }
 
     /// A pixel whose value is a point estimator over `u ∈ [0, 1)²`.

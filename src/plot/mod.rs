@@ -58,12 +58,7 @@ enum Format {
 
 /// The format `path`'s extension names.
 fn format(path: &Path) -> Result<Format, PlotError> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+    match crate::io::extension(path).as_deref() {
         Some("png") => Ok(Format::Png),
         Some("svg") => Ok(Format::Svg),
         _ => Err(PlotError::Extension {

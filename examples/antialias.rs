@@ -28,7 +28,7 @@ fn main() {
     for sampler in SamplerKind::ALL {
         let opts = RenderOptions {
             max_depth: 0, // emitters only: the pixel integral of Le
-            sampler,
+            design: sampler.design(),
             seed: 1,
             strategy: LightStrategy::Bsdf,
             ..RenderOptions::new(e.width, e.height, 16)

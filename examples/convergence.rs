@@ -22,18 +22,24 @@ fn main() {
         .map(|k| 1.0 / (f64::from(k) * (1..=k).map(f64::from).product::<f64>()))
         .sum();
     let f = FnIntegrand::new(2, |x: &[f64]| (x[0] * x[1]).exp());
-    let study = ConvergenceStudy::new(SamplerKind::ALL.to_vec(), 16, 1 << 14, 32, 1)
-        .expect("a valid design");
+    let study = ConvergenceStudy::new(
+        SamplerKind::ALL.map(SamplerKind::design).to_vec(),
+        16,
+        1 << 14,
+        32,
+        1,
+    )
+    .expect("a valid design");
     let curves = study
         .run(&f, exact, true, || {})
         .expect("a finite integrand");
     for c in &curves {
         println!(
             "{:<11} slope {:>6.3} ± {:.3}  (theory {:>5.2})",
-            c.sampler.name(),
+            c.sampler,
             c.slope,
             c.slope_std_error,
-            c.theory_slope
+            c.theory_slope.unwrap_or(f64::NAN)
         );
     }
     // Any study plots the same way: a series per curve, with its fit and theory's slope.
@@ -43,7 +49,7 @@ fn main() {
             label: c.label(),
             points: c.points(),
             fit: Some((c.slope, c.intercept)),
-            guide_slope: Some(c.theory_slope),
+            guide_slope: c.theory_slope,
         })
         .collect();
     let path = std::env::temp_dir().join("convergence.png");
@@ -55,9 +61,6 @@ fn main() {
     )
     .expect("the temporary folder is writable");
     println!("wrote {}", path.display());
-    let sobol = curves
-        .iter()
-        .find(|c| c.sampler == SamplerKind::Sobol)
-        .unwrap();
+    let sobol = curves.iter().find(|c| c.sampler == "sobol").unwrap();
     assert!(sobol.slope < -1.2);
 }

@@ -315,6 +315,7 @@ fn bad_input_is_an_error() {
         other => panic!("{other:?}"),
     }
     let counted = iid
+        .clone()
         .nonfinite(NonFinitePolicy::Count)
         .integrate(nan_left, &cube)
         .unwrap();
@@ -384,14 +385,12 @@ fn bad_input_is_an_error() {
         Err(IntegrateError::Replicates { replicates: 1, .. })
     ));
     assert!(matches!(
-        Integrator::new(SamplerKind::Sobol, 64)
-            .scramble(Scramble::None)
+        Integrator::new(SamplerKind::Sobol.scrambled(Scramble::None), 64)
             .replicates(4)
             .integrate(|_| 1.0, &cube),
         Err(IntegrateError::Replicates { replicates: 4, .. })
     ));
-    let det = Integrator::new(SamplerKind::Sobol, 64)
-        .scramble(Scramble::None)
+    let det = Integrator::new(SamplerKind::Sobol.scrambled(Scramble::None), 64)
         .integrate(|x| x[0], &cube)
         .unwrap();
     assert_eq!(det.unit, Unit::Deterministic);
@@ -412,5 +411,37 @@ impl Proposal for ZeroPdf<'_> {
     }
     fn pdf(&self, x: &[f64]) -> f64 {
         self.0.pdf(x)
+    }
+}
+
+/// A normal truncated far in its upper tail, `N(0, 1)` on `[8, 9]`: `F(9) − F(8)` cancels to
+/// nothing in `f64`, so the mass comes from the survival function. Its density at 8 is
+/// `φ(8)/(Φ(−8) − Φ(−9)) = 8.122841734339215` (mpmath, 40 digits), and its quantiles are
+/// right: `F_trunc(x(u)) = u` to 1e-9 across the interval.
+#[test]
+fn a_truncated_normal_keeps_its_digits_in_the_upper_tail() {
+    let tail = ProductProposal::new(&[(
+        Marginal::Normal {
+            mean: 0.0,
+            std_dev: 1.0,
+        },
+        8.0,
+        9.0,
+    )])
+    .unwrap();
+    let density = tail.pdf(&[8.0]);
+    assert!(
+        (density / 8.122841734339215 - 1.0).abs() < 1e-13,
+        "{density}"
+    );
+    let mut x = [0.0];
+    for k in 0..=100 {
+        let u = k as f64 / 100.0;
+        tail.sample(&[u], &mut x);
+        assert!((8.0..=9.0).contains(&x[0]));
+        // F_trunc(x) = (S(8) − S(x)) / (S(8) − S(9)), by the normal tail erfc.
+        let sf = |t: f64| 0.5 * libm::erfc(t / std::f64::consts::SQRT_2);
+        let back = (sf(8.0) - sf(x[0])) / (sf(8.0) - sf(9.0));
+        assert!((back - u).abs() < 1e-9, "u {u}: x {} gives {back}", x[0]);
     }
 }

@@ -3,10 +3,10 @@
 mod common;
 
 use mcint::estimate::FnIntegrand;
-use mcint::experiment::convergence::{ConvergenceStudy, theory_slope};
+use mcint::experiment::convergence::ConvergenceStudy;
 use mcint::experiment::pi::PiIndicator;
 use mcint::experiment::variance::{Method, variance_table};
-use mcint::sampler::SamplerKind;
+use mcint::sampler::{Design, SamplerKind};
 
 /// A smooth 2-D integrand: ∫∫ e^{xy} dx dy = Σ 1/(k·k!) for k ≥ 1.
 fn smooth() -> (FnIntegrand<impl Fn(&[f64]) -> f64 + Sync>, f64) {
@@ -19,7 +19,8 @@ fn smooth() -> (FnIntegrand<impl Fn(&[f64]) -> f64 + Sync>, f64) {
 #[test]
 fn fitted_slopes_match_theory() {
     // iid on π: −0.5 ± 0.05.
-    let study = ConvergenceStudy::new(vec![SamplerKind::Uniform], 16, 1 << 14, 32, 0).unwrap();
+    let study =
+        ConvergenceStudy::new(vec![SamplerKind::Uniform.design()], 16, 1 << 14, 32, 0).unwrap();
     let pi = study
         .run(&PiIndicator, std::f64::consts::PI, false, || {})
         .unwrap();
@@ -28,11 +29,14 @@ fn fitted_slopes_match_theory() {
         "iid π slope {}",
         pi[0].slope
     );
-    assert_eq!(pi[0].theory_slope, -0.5);
+    assert_eq!(pi[0].theory_slope, Some(-0.5));
     // Jittered and scrambled Sobol on a smooth 2-D integrand.
     let (f, exact) = smooth();
     let study = ConvergenceStudy::new(
-        vec![SamplerKind::Stratified, SamplerKind::Sobol],
+        vec![
+            SamplerKind::Stratified.design(),
+            SamplerKind::Sobol.design(),
+        ],
         16,
         1 << 14,
         16,
@@ -56,7 +60,14 @@ fn fitted_slopes_match_theory() {
 #[test]
 fn studies_do_not_depend_on_the_thread_count() {
     let (f, exact) = smooth();
-    let study = ConvergenceStudy::new(SamplerKind::ALL.to_vec(), 16, 1024, 8, 3).unwrap();
+    let study = ConvergenceStudy::new(
+        SamplerKind::ALL.map(SamplerKind::design).to_vec(),
+        16,
+        1024,
+        8,
+        3,
+    )
+    .unwrap();
     let run = |t| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(t)
@@ -69,26 +80,27 @@ fn studies_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn theory_rates() {
-    assert_eq!(theory_slope(SamplerKind::Stratified, 2, true), -1.0);
-    assert_eq!(theory_slope(SamplerKind::Stratified, 2, false), -0.75);
-    assert_eq!(theory_slope(SamplerKind::Sobol, 5, true), -1.5);
-    assert_eq!(theory_slope(SamplerKind::Lhs, 3, true), -0.5);
+    assert_eq!(SamplerKind::Stratified.theory_slope(2, true), Some(-1.0));
+    assert_eq!(SamplerKind::Stratified.theory_slope(2, false), Some(-0.75));
+    assert_eq!(SamplerKind::Sobol.theory_slope(5, true), Some(-1.5));
+    assert_eq!(SamplerKind::Lhs.theory_slope(3, true), Some(-0.5));
 }
 
 #[test]
 fn bad_studies_are_errors() {
-    assert!(ConvergenceStudy::new(vec![SamplerKind::Uniform], 64, 32, 8, 0).is_err());
-    assert!(ConvergenceStudy::new(vec![SamplerKind::Uniform], 16, 32, 1, 0).is_err());
+    assert!(ConvergenceStudy::new(vec![SamplerKind::Uniform.design()], 64, 32, 8, 0).is_err());
+    assert!(ConvergenceStudy::new(vec![SamplerKind::Uniform.design()], 16, 32, 1, 0).is_err());
     assert!(ConvergenceStudy::new(vec![], 16, 32, 8, 0).is_err());
 }
 
 #[test]
 fn variance_tables_rank_the_methods() {
     let (f, exact) = smooth();
-    let rows = variance_table(&f, exact, 4096, 32, 0).unwrap();
+    let designs = SamplerKind::ALL.map(SamplerKind::design);
+    let rows = variance_table(&f, exact, &designs, 4096, 32, 0).unwrap();
     let get = |k: SamplerKind, m: Method| {
         rows.iter()
-            .find(|r| r.sampler == k && r.method == m)
+            .find(|r| r.sampler == k.name() && r.method == m)
             .unwrap()
     };
     assert_eq!(get(SamplerKind::Uniform, Method::Plain).reduction, 1.0);

@@ -55,7 +55,7 @@ fn genz_closed_forms_match_quadrature() {
             let f = TestFunction::new(family, d, &a[..d], &u[..d]).unwrap();
             let (exact, quad) = (f.exact().unwrap(), quadrature(&f, &u[..d]));
             assert!(
-                (exact - quad).abs() <= 1e-10 * quad.abs().max(1.0),
+                (exact - quad).abs() <= 1e-13 * quad.abs().max(1.0),
                 "{family} d = {d}: closed form {exact} vs quadrature {quad}"
             );
         }
@@ -95,4 +95,17 @@ fn bad_parameters_are_errors() {
     assert!(e.contains(
         "oscillatory, product-peak, corner-peak, gaussian, continuous, discontinuous, keister"
     ));
+}
+
+/// The Gaussian family's closed form `√π/(2a) (erf(a(1 − u)) + erf(a u))` by libm's erf,
+/// against mpmath at 30 digits: `∫₀¹ e^{−x²/4} dx = 0.922562012825584897…` (statrs 0.19's erf
+/// gave 0.9225620127380385, 10⁻¹⁰ off).
+#[test]
+fn the_gaussian_closed_form_is_exact_to_an_ulp() {
+    let f = TestFunction::new(Family::Gaussian, 1, &[0.5], &[0.0]).unwrap();
+    let exact = f.exact().unwrap();
+    assert!(
+        (exact - 0.922_562_012_825_584_8).abs() <= 2.0 * f64::EPSILON,
+        "{exact}"
+    );
 }

@@ -674,3 +674,21 @@ fn reference_data_lives_in_the_repository() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     assert!(root.join("docs/reference/cornell-box.md").exists());
 }
+
+/// Keister's integrand maps `x` to `Φ⁻¹(x)`, `−∞` at the origin where unscrambled sequences
+/// start: refused before any work, naming the option; scrambled points never reach 0.
+#[test]
+fn keister_at_the_origin_is_refused() {
+    let e = common::one_line_error(&[
+        "integrate",
+        "--function",
+        "keister",
+        "--dim",
+        "3",
+        "--scramble",
+        "none",
+    ]);
+    assert!(e.contains("--scramble") && e.contains("origin"), "{e}");
+    let ok = common::json(&["integrate", "--function", "keister", "--dim", "3", "--json"]);
+    assert!(ok["estimate"].as_f64().unwrap().is_finite());
+}

@@ -19,7 +19,7 @@ use statrs::distribution::{Binomial, DiscreteCDF};
 fn opts(spp: u32, max_depth: u32, sampler: SamplerKind, strategy: LightStrategy) -> RenderOptions {
     RenderOptions {
         max_depth,
-        sampler,
+        design: sampler.design(),
         seed: 1,
         strategy,
         std_error: true,
@@ -577,7 +577,7 @@ fn russian_roulette_stays_unbiased() {
     let full = opts(64, 8, SamplerKind::Uniform, LightStrategy::Bsdf);
     let o = RenderOptions {
         russian_roulette: Some(3),
-        ..full
+        ..full.clone()
     };
     let r = render(&scene, &o, || {}).unwrap();
     let all = render(&scene, &full, || {}).unwrap();

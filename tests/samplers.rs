@@ -6,8 +6,8 @@ mod common;
 use common::all_points;
 use glam::DVec2;
 use mcint::sampler::{
-    AnySampler, Halton, LatinHypercube, Sampler, SamplerError, SamplerKind, Scramble, Sobol,
-    Stratified, Uniform,
+    AnySampler, Design, Growth, Halton, LatinHypercube, Sampler, SamplerError, SamplerKind,
+    Scramble, Sobol, Stratified, Uniform,
 };
 use mcint::warp::chi2::{Chi2Outcome, ChiSquareTest};
 
@@ -315,13 +315,63 @@ fn a_seed_means_the_same_points_in_every_release() {
         ),
         (
             SamplerKind::Halton,
-            [4581562301977733016, 4602477885638433850],
+            [4588682289107392843, 4599491243025192449],
         ),
     ];
     for (kind, bits) in pinned {
         let mut p = [0.0; 2];
         kind.build(2, 16, 2026).unwrap().point(5, &mut p);
         assert_eq!(p.map(f64::to_bits), bits, "{kind}: {p:?}");
+    }
+}
+
+/// Extensible designs: point `i` of an `n`-point set is point `i` of every larger set, so a run
+/// that grows keeps every value it has; fixed-size designs say they are not.
+#[test]
+fn extensible_designs_keep_their_points_as_they_grow() {
+    for kind in SamplerKind::ALL {
+        let extensible = kind.growth() == Growth::Extensible;
+        assert_eq!(
+            extensible,
+            !matches!(kind, SamplerKind::Stratified | SamplerKind::Lhs),
+            "{kind}"
+        );
+        if extensible {
+            let small = all_points(&kind.build(5, 100, 3).unwrap());
+            let large = all_points(&kind.build(5, 1 << 20, 3).unwrap());
+            assert_eq!(small[..], large[..small.len()], "{kind}");
+        }
+    }
+}
+
+/// A randomized Halton point is uniform over seeds, whatever its index: the Kolmogorov–Smirnov
+/// distance of 4000 seeds' coordinates of points 0, 1 and 1000 (dimensions 0 and 7) to U(0, 1)
+/// stays below the 99.99% critical value `1.949/√4000` (false-failure probability 10⁻⁴ per
+/// sample, 6·10⁻⁴ in all).
+#[test]
+fn randomized_halton_points_are_uniform_over_seeds() {
+    const SEEDS: u64 = 4000;
+    for index in [0u64, 1, 1000] {
+        for j in [0usize, 7] {
+            let mut x: Vec<f64> = (0..SEEDS)
+                .map(|seed| {
+                    let mut p = [0.0; 8];
+                    SamplerKind::Halton
+                        .build(8, 1 << 12, seed)
+                        .unwrap()
+                        .point(index, &mut p);
+                    p[j]
+                })
+                .collect();
+            x.sort_by(f64::total_cmp);
+            let n = x.len() as f64;
+            let d = x
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v - i as f64 / n).max((i + 1) as f64 / n - v))
+                .fold(0.0, f64::max);
+            assert!(d < 1.949 / n.sqrt(), "point {index}, dim {j}: D = {d}");
+        }
     }
 }
 

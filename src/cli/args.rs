@@ -2,7 +2,7 @@
 
 use mcint::estimate::Integrator;
 use mcint::experiment::functions::{Family, FunctionError, TestFunction};
-use mcint::sampler::{AnySampler, SamplerKind, Scramble};
+use mcint::sampler::{AnySampler, Builtin, Design, SamplerError, SamplerKind, Scramble};
 use std::error::Error;
 
 /// The design: sampler, randomization and seed.
@@ -25,11 +25,14 @@ impl SamplerArgs {
         self.scramble.or(self.sampler.default_scramble())
     }
 
-    /// The design of `n` points in `dim` dimensions.
+    /// The design: the sampler with its randomization.
+    pub fn design(&self) -> Result<Builtin, SamplerError> {
+        Builtin::new(self.sampler, self.scramble())
+    }
+
+    /// The design's `n` points in `dim` dimensions.
     pub fn build(&self, dim: usize, n: u64) -> Result<AnySampler, Box<dyn Error>> {
-        Ok(self
-            .sampler
-            .build_scrambled(dim, n, self.seed, self.scramble())?)
+        Ok(self.design()?.build(dim, n, self.seed)?)
     }
 }
 
@@ -70,16 +73,13 @@ pub struct EstimateArgs<const SAMPLES: u64> {
 
 impl<const SAMPLES: u64> EstimateArgs<SAMPLES> {
     /// The integrator of this design.
-    pub fn integrator(&self) -> Integrator {
+    pub fn integrator(&self) -> Result<Integrator, SamplerError> {
         let d = &self.design;
-        let mut i = Integrator::new(d.sampler, self.samples).seed(d.seed);
-        if let Some(s) = d.scramble {
-            i = i.scramble(s);
-        }
+        let mut i = Integrator::new(d.design()?, self.samples).seed(d.seed);
         if let Some(r) = self.replicates {
             i = i.replicates(r);
         }
-        i
+        Ok(i)
     }
 }
 

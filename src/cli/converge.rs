@@ -93,7 +93,10 @@ pub fn print_slopes(curves: &[SamplerCurve]) {
         } else {
             format!("{:>17}", "n/a (needs ≥ 2 N)")
         };
-        println!("{:<11} {slope} {:>7.3}", c.sampler.name(), c.theory_slope);
+        let theory = c
+            .theory_slope
+            .map_or_else(|| format!("{:>7}", "—"), |t| format!("{t:>7.3}"));
+        println!("{:<11} {slope} {theory}", c.sampler);
     }
 }
 
@@ -109,10 +112,7 @@ fn print_table(curves: &[SamplerCurve]) {
         for r in &c.rows {
             println!(
                 "{:<11} {:>9} {:>12.4e} {:>15.4e}",
-                c.sampler.name(),
-                r.samples,
-                r.rmse,
-                r.mean_std_error
+                c.sampler, r.samples, r.rmse, r.mean_std_error
             );
         }
     }
@@ -120,7 +120,7 @@ fn print_table(curves: &[SamplerCurve]) {
 
 pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     let study_design = ConvergenceStudy::new(
-        args.samplers.clone(),
+        args.samplers.iter().map(|k| k.design()).collect(),
         args.min_samples,
         args.max_samples,
         args.replicates,
@@ -129,7 +129,7 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     .map_err(|e| {
         let flag = match e {
             ConvergenceError::Replicates(_) => "--replicates",
-            ConvergenceError::NoSamplers => "--samplers",
+            ConvergenceError::NoDesigns => "--samplers",
             _ => "--min-samples/--max-samples",
         };
         format!("{flag}: {e}")

@@ -73,7 +73,13 @@ fn convergence(args: &Args, quiet: bool) -> Written {
         (gaussian_2d()?, "converge-gaussian"),
     ] {
         let p = spec.resolve()?;
-        let study = ConvergenceStudy::new(SamplerKind::ALL.to_vec(), 16, 1 << 14, 32, args.seed)?;
+        let study = ConvergenceStudy::new(
+            SamplerKind::ALL.map(SamplerKind::design).to_vec(),
+            16,
+            1 << 14,
+            32,
+            args.seed,
+        )?;
         let png = args.out.join(format!("{file}.png"));
         let csv = args.out.join(format!("{file}.csv"));
         println!("\nconvergence, {} (32 replicates per N):\n", p.name);
@@ -162,7 +168,7 @@ fn options(
 ) -> RenderOptions {
     RenderOptions {
         max_depth,
-        sampler,
+        design: sampler.design(),
         seed,
         ..RenderOptions::new(width, height, spp)
     }

@@ -17,7 +17,7 @@ pub fn convergence_plot(
             label: c.label(),
             points: c.points(),
             fit: Some((c.slope, c.intercept)),
-            guide_slope: Some(c.theory_slope),
+            guide_slope: c.theory_slope,
         })
         .collect();
     log_log_plot(path, title, ("samples N", "RMSE"), &series)

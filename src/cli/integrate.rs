@@ -3,6 +3,7 @@
 use super::CliResult;
 use super::args::{EstimateArgs, FunctionArgs};
 use super::report::Report;
+use super::tolerance::{StoppedReport, ToleranceArgs};
 use mcint::estimate::{BoxDomain, NonFinitePolicy};
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
@@ -24,22 +25,43 @@ pub struct Args {
     /// Write the accumulated state here, for `mcint merge`.
     #[arg(long, value_name = "FILE")]
     state_out: Option<PathBuf>,
+    #[command(flatten)]
+    tolerance: ToleranceArgs,
 }
 
-pub fn run(args: Args) -> CliResult {
+pub fn run(args: Args, given: &[String]) -> CliResult {
     let start = Instant::now();
     let f = args.params.function(args.function)?;
     if let Some(path) = &args.state_out {
         super::output::check_distinct(&[("--state-out", path)])?;
     }
     let cube = BoxDomain::unit(f.dim())?;
-    let mut integrator = args.estimate.integrator();
+    let mut integrator = args.estimate.integrator()?;
+    if args.function == Family::Keister && !integrator.design().randomized() {
+        return Err("--scramble: keister maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton)".into());
+    }
     if args.count_nonfinite {
         integrator = integrator.nonfinite(NonFinitePolicy::Count);
     }
-    let r = integrator.integrate(|x| f.eval(x), &cube)?;
     let exact = f.exact();
     let design = &args.estimate.design;
+    if let Some(run) = args.tolerance.run(integrator.clone(), f.dim(), given)? {
+        if args.state_out.is_some() {
+            return Err("--state-out: a run to a tolerance has no mergeable state (its steps depend on the data); leave --state-out out or give --samples".into());
+        }
+        let r = run.integrate(|x| f.eval(x), &cube)?;
+        let report = Report::new(
+            &r.outputs[0].integral,
+            design.sampler.name(),
+            design.seed,
+            exact,
+            super::seconds(start),
+        );
+        return Ok(
+            StoppedReport::new(&r, &args.tolerance, report).print(args.estimate.output.json)?
+        );
+    }
+    let r = integrator.integrate(|x| f.eval(x), &cube)?;
     if let Some(path) = &args.state_out {
         let problem = IntegralProblem {
             function: args.function.to_string(),
@@ -47,7 +69,7 @@ pub fn run(args: Args) -> CliResult {
             a: f.a().to_vec(),
             u: f.u().to_vec(),
             sampler: design.sampler,
-            scramble: integrator.get_scramble(),
+            scramble: design.scramble(),
         };
         IntegralState::new(problem, design.seed, exact, &r).write(path)?;
     }

@@ -166,7 +166,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     args.problem.refuse_other_lights(given)?;
     let problem = args.problem.problem()?;
     let estimator = problem.estimator()?;
-    let r = args.estimate.integrator().run(&estimator)?.remove(0);
+    let r = args.estimate.integrator()?.run(&estimator)?.remove(0);
     let design = &args.estimate.design;
     let report = Report::new(
         &r,

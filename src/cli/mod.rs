@@ -17,6 +17,7 @@ mod problem;
 mod progress;
 mod render;
 mod report;
+mod tolerance;
 mod variance;
 
 use clap::{Parser, Subcommand};
@@ -108,8 +109,8 @@ pub fn run(cli: Cli, given: &[String]) -> CliResult {
     match cli.command {
         Command::Points(a) => points::run(a),
         Command::Discrepancy(a) => discrepancy::run(a),
-        Command::Pi(a) => pi::run(a),
-        Command::Integrate(a) => integrate::run(a),
+        Command::Pi(a) => pi::run(a, given),
+        Command::Integrate(a) => integrate::run(a, given),
         Command::Merge(a) => merge::run(a),
         Command::Irradiance(a) => irradiance::run(a, given),
         Command::Converge(a) => converge::run(a, given, quiet),

@@ -3,7 +3,8 @@
 use super::CliResult;
 use super::args::EstimateArgs;
 use super::report::Report;
-use mcint::experiment::pi::integrate_pi;
+use super::tolerance::{StoppedReport, ToleranceArgs};
+use mcint::experiment::pi::{PiIndicator, integrate_pi};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -11,12 +12,14 @@ use std::time::Instant;
 pub struct Args {
     #[command(flatten)]
     estimate: EstimateArgs<{ 1 << 20 }>,
+    #[command(flatten)]
+    tolerance: ToleranceArgs,
 }
 
 /// Estimates π with the design of `args`.
 pub fn report<const N: u64>(args: &EstimateArgs<N>) -> Result<Report, Box<dyn std::error::Error>> {
     let start = Instant::now();
-    let r = integrate_pi(&args.integrator())?;
+    let r = integrate_pi(&args.integrator()?)?;
     Ok(Report::new(
         &r,
         args.design.sampler.name(),
@@ -26,6 +29,19 @@ pub fn report<const N: u64>(args: &EstimateArgs<N>) -> Result<Report, Box<dyn st
     ))
 }
 
-pub fn run(args: Args) -> CliResult {
-    Ok(report(&args.estimate)?.print(args.estimate.output.json)?)
+pub fn run(args: Args, given: &[String]) -> CliResult {
+    let start = Instant::now();
+    let json = args.estimate.output.json;
+    if let Some(run) = args.tolerance.run(args.estimate.integrator()?, 2, given)? {
+        let r = run.run(&PiIndicator)?;
+        let report = Report::new(
+            &r.outputs[0].integral,
+            args.estimate.design.sampler.name(),
+            args.estimate.design.seed,
+            Some(PI),
+            super::seconds(start),
+        );
+        return Ok(StoppedReport::new(&r, &args.tolerance, report).print(json)?);
+    }
+    Ok(report(&args.estimate)?.print(json)?)
 }

@@ -4,6 +4,7 @@ use super::CliResult;
 use super::args::{JsonArg, SamplerArgs};
 use mcint::experiment::scenes;
 use mcint::render::{Image, LightStrategy, RenderOptions, check_image_path, render};
+use mcint::sampler::Design;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -87,8 +88,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         height: args.height.unwrap_or(scene.settings.height),
         spp: args.spp,
         max_depth: args.max_depth,
-        sampler: args.design.sampler,
-        scramble: args.design.scramble,
+        design: std::sync::Arc::new(args.design.design()?),
         seed: args.design.seed,
         strategy: args.strategy,
         russian_roulette: args.russian_roulette,
@@ -158,7 +158,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         spp: opts.spp,
         max_depth: opts.max_depth,
         russian_roulette: opts.russian_roulette,
-        sampler: opts.sampler.to_string(),
+        sampler: opts.design.label(),
         seconds,
         rays: r.rays,
         rays_per_second: r.rays as f64 / seconds,

@@ -37,6 +37,9 @@ pub struct Report {
     /// Samples left out as non-finite (only with `--count-nonfinite`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nonfinite: Option<u64>,
+    /// What makes the interval doubtful (replicates that collapsed or did not vary).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl Report {
@@ -61,11 +64,21 @@ impl Report {
             abs_error: exact.map(|x| (e.mean - x).abs()),
             elapsed_s,
             nonfinite: (r.nonfinite > 0).then_some(r.nonfinite),
+            warnings: r.degeneracy.iter().map(|d| d.message()).collect(),
         }
     }
 
     /// Prints the report: one JSON object, or aligned text.
     pub fn print(&self, json: bool) -> Result<(), serde_json::Error> {
+        self.print_with_confidence(json, 0.95)
+    }
+
+    /// [`print`](Self::print) with the interval's confidence named in the text.
+    pub fn print_with_confidence(
+        &self,
+        json: bool,
+        confidence: f64,
+    ) -> Result<(), serde_json::Error> {
         if json {
             println!("{}", serde_json::to_string(self)?);
             return Ok(());
@@ -75,7 +88,8 @@ impl Report {
             |x: Option<f64>| x.map_or("n/a (no error estimate)".to_owned(), |v| format!("{v:.3e}"));
         println!("estimate   {}", significant(self.estimate, 11));
         println!("std error  {}", opt_e(self.std_error));
-        println!("95% CI     [{}, {}]", opt(self.ci_low), opt(self.ci_high));
+        let level = format!("{:.0}% CI", confidence * 100.0);
+        println!("{level:<10} [{}, {}]", opt(self.ci_low), opt(self.ci_high));
         if let Some(exact) = self.exact {
             println!(
                 "exact      {}  (abs error {})",
@@ -95,6 +109,9 @@ impl Report {
             println!("nonfinite  {k} samples left out");
         }
         println!("seconds    {:.4}", self.elapsed_s);
+        for w in &self.warnings {
+            println!("warning    {w}");
+        }
         Ok(())
     }
 }

@@ -5,6 +5,7 @@ use super::args::JsonArg;
 use super::problem::ProblemArgs;
 use mcint::experiment::problem::Problem;
 use mcint::experiment::variance::{VarianceError, VarianceRow, variance_table};
+use mcint::sampler::SamplerKind;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -49,6 +50,7 @@ pub fn table(
     let rows = variance_table(
         problem.estimator.as_ref(),
         problem.exact,
+        &SamplerKind::ALL.map(SamplerKind::design),
         samples,
         replicates,
         seed,
@@ -68,7 +70,7 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
     for r in rows {
         println!(
             "{:<11} {:<16} {:>11} {:>14} {:>12.4e} {:>12.4e} {:>10.1}",
-            r.sampler.name(),
+            r.sampler,
             r.method.name(),
             r.evaluations,
             super::report::significant(r.mean, 10),
@@ -80,7 +82,7 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
     for r in rows.iter().filter(|r| r.evaluations != requested) {
         println!(
             "({} {}: {} evaluations, the largest valid design not above {requested}; its variance is at that count)",
-            r.sampler.name(),
+            r.sampler,
             r.method.name(),
             r.evaluations
         );

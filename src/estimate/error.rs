@@ -1,6 +1,7 @@
 //! Why an integration could not run.
 
 use super::proposal::ProposalError;
+use super::stopping::StoppingError;
 use crate::sampler::SamplerError;
 use std::fmt;
 
@@ -37,6 +38,8 @@ pub enum IntegrateError {
     TooFewSamples,
     /// Every sample was non-finite and was left out.
     NoFiniteSamples,
+    /// A run to a tolerance cannot start.
+    Stopping(StoppingError),
 }
 
 impl fmt::Display for IntegrateError {
@@ -61,6 +64,7 @@ impl fmt::Display for IntegrateError {
             IntegrateError::NoFiniteSamples => {
                 f.write_str("every sample was non-finite: there is nothing to average")
             }
+            IntegrateError::Stopping(e) => e.fmt(f),
         }
     }
 }
@@ -76,5 +80,11 @@ impl From<SamplerError> for IntegrateError {
 impl From<ProposalError> for IntegrateError {
     fn from(e: ProposalError) -> Self {
         IntegrateError::Proposal(e)
+    }
+}
+
+impl From<StoppingError> for IntegrateError {
+    fn from(e: StoppingError) -> Self {
+        IntegrateError::Stopping(e)
     }
 }

@@ -1,5 +1,6 @@
 //! The result of an integration: an estimate with the independent units behind its error bar.
 
+use super::degeneracy::Degeneracy;
 use super::interval::Estimate;
 use super::mean_var::MeanVar;
 use serde::{Deserialize, Serialize};
@@ -33,6 +34,10 @@ pub struct Integral {
     pub replicates: u32,
     /// Samples left out as non-finite (with [`NonFinitePolicy::Count`](super::NonFinitePolicy::Count)).
     pub nonfinite: u64,
+    /// Set when the replicates' interval collapsed or could not be estimated (see
+    /// [`Degeneracy`]); the standard error is then the conservative one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub degeneracy: Option<Degeneracy>,
 }
 
 impl Integral {
@@ -64,7 +69,34 @@ impl Integral {
             samples,
             replicates,
             nonfinite,
+            degeneracy: None,
         }
+        .widened()
+    }
+
+    /// The integral marked with `degeneracy`, its standard error widened where it collapsed.
+    pub(crate) fn with_degeneracy(mut self, degeneracy: Degeneracy) -> Self {
+        self.degeneracy = Some(degeneracy);
+        self.widened()
+    }
+
+    /// Applies a collapse's conservative standard error `√(Γ σ̂²/(nR))` (with `nR − R` degrees
+    /// of freedom, those of `σ̂²`), where it is wider than the replicates' own.
+    fn widened(mut self) -> Self {
+        if let Some(Degeneracy::Collapsed {
+            gain,
+            within_variance,
+            ..
+        }) = self.degeneracy
+        {
+            let units = self.samples * u64::from(self.replicates);
+            let conservative = (gain * within_variance / units as f64).sqrt();
+            if self.estimate.std_error.is_nan() || self.estimate.std_error < conservative {
+                self.estimate.std_error = conservative;
+                self.estimate.dof = units - u64::from(self.replicates);
+            }
+        }
+        self
     }
 
     /// Combines two independent estimates of the same integral (e.g. runs with different seeds
@@ -84,12 +116,34 @@ impl Integral {
             Unit::Samples => (self.samples + other.samples, 1),
             _ => (self.samples, self.replicates + other.replicates),
         };
-        Some(Integral::from_units(
+        let merged = Integral::from_units(
             units,
             self.unit,
             samples,
             replicates,
             self.nonfinite + other.nonfinite,
-        ))
+        );
+        // A collapse stays reported, with the within-design variance pooled over both runs
+        // (a run without one lends the other's).
+        let within = |i: &Integral| match i.degeneracy {
+            Some(Degeneracy::Collapsed {
+                within_variance, ..
+            }) => Some(within_variance),
+            _ => None,
+        };
+        let mut degeneracy = self.degeneracy.or(other.degeneracy);
+        if let Some(Degeneracy::Collapsed {
+            within_variance, ..
+        }) = &mut degeneracy
+        {
+            let (ra, rb) = (f64::from(self.replicates), f64::from(other.replicates));
+            let a = within(self).unwrap_or(*within_variance);
+            let b = within(other).unwrap_or(*within_variance);
+            *within_variance = (a * ra + b * rb) / (ra + rb);
+        }
+        Some(match degeneracy {
+            Some(d) => merged.with_degeneracy(d),
+            None => merged,
+        })
     }
 }

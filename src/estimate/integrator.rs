@@ -10,26 +10,23 @@
 //!   not an option;
 //! * **unscrambled sequences** — a deterministic estimate with no error bar (`std_error` NaN).
 //!
-//! Work is cut into fixed chunks of `CHUNK` points; each chunk is a pure function of
-//! `(seed, replicate, chunk)` and the partial results merge in a fixed order, so results are
-//! bit-identical for any number of threads.
+//! Work is cut into fixed chunks of points (see [`evaluate_design`](super::evaluate_design));
+//! each chunk is a pure function of `(seed, replicate, chunk)` and the partial results merge in
+//! a fixed order, so results are bit-identical for any number of threads.
 
 use super::antithetic::Antithetic;
 use super::control_variate::ControlVariate;
+use super::degeneracy;
 use super::error::IntegrateError;
+use super::evaluate::{Accumulated, CHUNK, evaluate_replicates};
 use super::integral::{Integral, Unit};
-use super::mean_var::MeanVar;
-use super::point_estimator::{BadSample, PointEstimator, Weighted};
+use super::point_estimator::{PointEstimator, Weighted};
 use super::proposal::Proposal;
-use crate::sampler::{AnySampler, Sampler, SamplerError, SamplerKind, Scramble};
+use crate::sampler::{AnySampler, Design, Growth, SamplerError};
 use crate::stream::StreamKey;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
-/// Points per parallel task.
-const CHUNK: u64 = 4096;
-/// Points per sampler fill inside a task.
-const BLOCK: usize = 256;
 /// Replicates of a randomized design when none are asked for.
 pub const DEFAULT_REPLICATES: u32 = 16;
 /// The most replicates of one integration: `2^20`.
@@ -45,7 +42,9 @@ pub enum NonFinitePolicy {
     Count,
 }
 
-/// The design, budget and error policy of an integration.
+/// The design, budget and error policy of an integration. The design is any [`Design`]: one of
+/// this crate's samplers ([`SamplerKind`](crate::sampler::SamplerKind), or
+/// [`Builtin`](crate::sampler::Builtin) with an explicit randomization) or one of yours.
 ///
 /// # Example
 /// ```
@@ -62,10 +61,9 @@ pub enum NonFinitePolicy {
 /// assert!(lo < 0.25 && 0.25 < hi);
 /// assert_eq!(r.replicates, 16);
 /// ```
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Integrator {
-    sampler: SamplerKind,
-    scramble: Option<Scramble>,
+    design: Arc<dyn Design>,
     samples: u64,
     seed: u64,
     replicates: Option<u32>,
@@ -73,17 +71,28 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// `samples` points per replicate of `sampler`, default randomization, seed 0, the
-    /// default replicate count (1 for iid uniform, [`DEFAULT_REPLICATES`] otherwise).
-    pub fn new(sampler: SamplerKind, samples: u64) -> Self {
+    /// `samples` points per replicate of `design`, seed 0, the default replicate count (1 for
+    /// iid points or a deterministic design, [`DEFAULT_REPLICATES`] otherwise).
+    pub fn new(design: impl Design + 'static, samples: u64) -> Self {
+        Self::with_design(Arc::new(design), samples)
+    }
+
+    /// [`new`](Self::new) for a design already shared.
+    pub fn with_design(design: Arc<dyn Design>, samples: u64) -> Self {
         Integrator {
-            sampler,
-            scramble: sampler.default_scramble(),
+            design,
             samples,
             seed: 0,
             replicates: None,
             nonfinite: NonFinitePolicy::Error,
         }
+    }
+
+    /// Sets the points per replicate.
+    #[must_use]
+    pub fn samples_per_replicate(mut self, samples: u64) -> Self {
+        self.samples = samples;
+        self
     }
 
     /// Sets the seed.
@@ -106,13 +115,6 @@ impl Integrator {
         self
     }
 
-    /// Sets the randomization of a sequence (`Scramble::None` for the deterministic one).
-    #[must_use]
-    pub fn scramble(mut self, scramble: Scramble) -> Self {
-        self.scramble = Some(scramble);
-        self
-    }
-
     /// Sets the policy for NaN and infinite values.
     #[must_use]
     pub fn nonfinite(mut self, policy: NonFinitePolicy) -> Self {
@@ -120,9 +122,14 @@ impl Integrator {
         self
     }
 
-    /// The sampler.
-    pub fn sampler(&self) -> SamplerKind {
-        self.sampler
+    /// The design.
+    pub fn design(&self) -> &Arc<dyn Design> {
+        &self.design
+    }
+
+    /// The policy for NaN and infinite values.
+    pub fn nonfinite_policy(&self) -> NonFinitePolicy {
+        self.nonfinite
     }
 
     /// The seed.
@@ -138,20 +145,14 @@ impl Integrator {
     /// The sampler of replicate `r` in `dim` dimensions.
     ///
     /// # Errors
-    /// As for [`SamplerKind::build_scrambled`].
+    /// As for [`Design::build`].
     pub fn build_sampler(&self, dim: usize, r: u32) -> Result<AnySampler, SamplerError> {
-        self.sampler
-            .build_scrambled(dim, self.samples, self.replicate_seed(r), self.scramble)
+        self.design.build(dim, self.samples, self.replicate_seed(r))
     }
 
     /// Points per replicate.
     pub fn samples(&self) -> u64 {
         self.samples
-    }
-
-    /// The randomization of the sequence (`None` for the samplers that are random anyway).
-    pub fn get_scramble(&self) -> Option<Scramble> {
-        self.scramble
     }
 
     /// What the units of the error estimate are for `replicates` replicates of this design.
@@ -167,7 +168,7 @@ impl Integrator {
 
     /// Whether the design is random (so that replicates are independent draws).
     fn randomized(&self) -> bool {
-        self.scramble != Some(Scramble::None)
+        self.design.randomized()
     }
 
     /// The replicate count after defaults, checked against the design.
@@ -177,7 +178,7 @@ impl Integrator {
     /// than 2 for a randomized design other than iid, or more than 1 for a deterministic
     /// sequence.
     pub fn resolved_replicates(&self) -> Result<u32, IntegrateError> {
-        let iid = self.sampler == SamplerKind::Uniform;
+        let iid = self.design.iid();
         let r = self.replicates.unwrap_or(if iid || !self.randomized() {
             1
         } else {
@@ -324,37 +325,52 @@ impl Integrator {
                 IntegrateError::TooFewSamples
             });
         }
-        let samplers = (0..replicates)
+        let samplers = self.build_samplers(dim, replicates)?;
+        // Replicates of an extensible design are checked for collapse against their first
+        // quarter (see `Degeneracy`): the two ranges are evaluated apart and merged.
+        let checked = replicates >= 2
+            && self.randomized()
+            && !self.design.iid()
+            && self.design.growth() == Growth::Extensible;
+        let quarter = (n / 4) / CHUNK * CHUNK;
+        if checked && quarter >= CHUNK {
+            let prefix = evaluate_replicates(est, &samplers, 0, quarter, self.nonfinite)?;
+            let rest = evaluate_replicates(est, &samplers, quarter, n, self.nonfinite)?;
+            let mut all = prefix.clone();
+            for (a, b) in all.iter_mut().zip(&rest) {
+                a.merge(b);
+            }
+            return self.integrals(&all, n, (dim, k), Some((&prefix, quarter)));
+        }
+        let per_replicate = evaluate_replicates(est, &samplers, 0, n, self.nonfinite)?;
+        self.integrals(&per_replicate, n, (dim, k), None)
+    }
+
+    /// Every replicate's sampler in `dim` dimensions.
+    pub(crate) fn build_samplers(
+        &self,
+        dim: usize,
+        replicates: u32,
+    ) -> Result<Vec<AnySampler>, IntegrateError> {
+        Ok((0..replicates)
             .map(|r| self.build_sampler(dim, r))
-            .collect::<Result<Vec<_>, _>>()?;
-        let chunks = n.div_ceil(CHUNK);
-        let policy = self.nonfinite;
-        // (replicate, chunk) tasks, evaluated in parallel, merged in task order.
-        let parts: Vec<Result<(Vec<MeanVar>, u64), IntegrateError>> = (0..u64::from(replicates)
-            * chunks)
-            .into_par_iter()
-            .map(|task| {
-                let sampler = &samplers[(task / chunks) as usize];
-                let c = task % chunks;
-                run_chunk(est, sampler, c * CHUNK, ((c + 1) * CHUNK).min(n), policy)
-            })
-            .collect();
-        // Merge each replicate's chunks pairwise, in chunk order.
-        let parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let per_replicate: Vec<(Vec<MeanVar>, u64)> = parts
-            .chunks(chunks as usize)
-            .map(|tasks| {
-                let acc = (0..k)
-                    .map(|j| {
-                        let column: Vec<MeanVar> = tasks.iter().map(|(acc, _)| acc[j]).collect();
-                        MeanVar::merge_pairwise(&column)
-                    })
-                    .collect();
-                (acc, tasks.iter().map(|(_, bad)| bad).sum())
-            })
-            .collect();
-        let nonfinite: u64 = per_replicate.iter().map(|(_, b)| b).sum();
-        if per_replicate.iter().any(|(acc, _)| acc[0].count() == 0) {
+            .collect::<Result<Vec<_>, _>>()?)
+    }
+
+    /// The integrals of `k` outputs from every replicate's accumulated samples (`n` points each):
+    /// the units of the error estimate are the samples themselves for one iid replicate, the
+    /// replicate means otherwise, checked for collapse (against the replicates' prefixes of
+    /// `n′` points where given; see [`Degeneracy`](super::Degeneracy)).
+    pub(crate) fn integrals(
+        &self,
+        per_replicate: &[Accumulated],
+        n: u64,
+        (dim, k): (usize, usize),
+        prefix: Option<(&[Accumulated], u64)>,
+    ) -> Result<Vec<Integral>, IntegrateError> {
+        let replicates = per_replicate.len() as u32;
+        let nonfinite: u64 = per_replicate.iter().map(|a| a.nonfinite).sum();
+        if per_replicate.iter().any(|a| a.acc[0].count() == 0) {
             return Err(IntegrateError::NoFiniteSamples);
         }
         let unit = self.unit(replicates);
@@ -363,91 +379,22 @@ impl Integrator {
                 let units = match unit {
                     Unit::Replicates => per_replicate
                         .iter()
-                        .map(|(acc, _)| acc[j].mean().expect("non-empty replicate"))
+                        .map(|a| a.acc[j].mean().expect("non-empty replicate"))
                         .collect(),
-                    _ => per_replicate[0].0[j],
+                    _ => per_replicate[0].acc[j],
                 };
-                Integral::from_units(units, unit, n, replicates, nonfinite)
+                let integral = Integral::from_units(units, unit, n, replicates, nonfinite);
+                let gain = self.design.variance_gain(dim);
+                match unit {
+                    Unit::Replicates => {
+                        match degeneracy::check(per_replicate, n, prefix, j, gain) {
+                            Some(d) => integral.with_degeneracy(d),
+                            None => integral,
+                        }
+                    }
+                    _ => integral,
+                }
             })
             .collect())
     }
-}
-
-/// Evaluates every point of one design on the calling thread: per-output accumulators (chunks
-/// merged pairwise, exactly as [`Integrator::run`] merges them) and the non-finite count.
-///
-/// The building block for studies that run many small designs in parallel (one per task),
-/// such as convergence sweeps.
-///
-/// # Errors
-/// [`IntegrateError::NonFinite`] and [`IntegrateError::ZeroPdf`] as for [`Integrator::run`].
-pub fn evaluate_design(
-    est: &(impl PointEstimator + ?Sized),
-    sampler: &impl Sampler,
-    policy: NonFinitePolicy,
-) -> Result<(Vec<MeanVar>, u64), IntegrateError> {
-    let n = sampler.num_points();
-    let parts = (0..n.div_ceil(CHUNK))
-        .map(|c| run_chunk(est, sampler, c * CHUNK, ((c + 1) * CHUNK).min(n), policy))
-        .collect::<Result<Vec<_>, _>>()?;
-    let acc = (0..est.outputs())
-        .map(|j| MeanVar::merge_pairwise(&parts.iter().map(|(a, _)| a[j]).collect::<Vec<_>>()))
-        .collect();
-    Ok((acc, parts.iter().map(|(_, b)| b).sum()))
-}
-
-/// Evaluates points `start..end` of `sampler`: per-output accumulators and the non-finite count.
-///
-/// Values are gathered per block of [`BLOCK`] points (output-major), summarized exactly by two
-/// passes ([`MeanVar::from_slice`]) and merged into the chunk's accumulators: no division and no
-/// allocation per sample.
-fn run_chunk(
-    est: &(impl PointEstimator + ?Sized),
-    sampler: &impl Sampler,
-    start: u64,
-    end: u64,
-    policy: NonFinitePolicy,
-) -> Result<(Vec<MeanVar>, u64), IntegrateError> {
-    let dim = est.dim();
-    let k = est.outputs();
-    let mut acc = vec![MeanVar::new(); k];
-    let mut points = vec![0.0; BLOCK * dim];
-    let mut values = vec![0.0; BLOCK * k];
-    let mut scratch = vec![0.0; est.scratch_len()];
-    let mut out = vec![0.0; k];
-    let mut bad = 0u64;
-    let mut i = start;
-    while i < end {
-        let m = (BLOCK as u64).min(end - i) as usize;
-        let pts = &mut points[..m * dim];
-        sampler.fill(i, pts);
-        let mut kept = 0;
-        for u in pts.chunks_exact(dim) {
-            match est.eval(u, &mut scratch, &mut out) {
-                Ok(()) => {
-                    if let [v] = out[..] {
-                        values[kept] = v;
-                    } else {
-                        for (j, &v) in out.iter().enumerate() {
-                            values[j * BLOCK + kept] = v;
-                        }
-                    }
-                    kept += 1;
-                }
-                Err(BadSample::NonFinite(_)) if policy == NonFinitePolicy::Count => bad += 1,
-                Err(e) => {
-                    let point = scratch[..scratch.len().min(dim.max(1))].to_vec();
-                    return Err(match e {
-                        BadSample::NonFinite(value) => IntegrateError::NonFinite { point, value },
-                        BadSample::ZeroPdf { f } => IntegrateError::ZeroPdf { point, f },
-                    });
-                }
-            }
-        }
-        for (j, a) in acc.iter_mut().enumerate() {
-            a.merge(&MeanVar::from_slice(&values[j * BLOCK..j * BLOCK + kept]));
-        }
-        i += m as u64;
-    }
-    Ok((acc, bad))
 }

@@ -13,7 +13,9 @@
 
 mod antithetic;
 mod control_variate;
+mod degeneracy;
 mod error;
+mod evaluate;
 mod integral;
 mod integrator;
 mod interval;
@@ -22,17 +24,22 @@ mod mis;
 mod point_estimator;
 mod product;
 mod proposal;
+mod stopping;
 
 pub use antithetic::Antithetic;
 pub use control_variate::ControlVariate;
+pub use degeneracy::Degeneracy;
 pub use error::IntegrateError;
+pub use evaluate::evaluate_design;
 pub use integral::{Integral, Unit};
-pub use integrator::{
-    DEFAULT_REPLICATES, Integrator, MAX_REPLICATES, NonFinitePolicy, evaluate_design,
-};
+pub use integrator::{DEFAULT_REPLICATES, Integrator, MAX_REPLICATES, NonFinitePolicy};
 pub use interval::Estimate;
 pub use mean_var::MeanVar;
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};
 pub use point_estimator::{BadSample, FnIntegrand, PointEstimator};
 pub use product::{Marginal, ProductProposal};
 pub use proposal::{BoxDomain, Proposal, ProposalError};
+pub use stopping::{
+    Bounded, Criterion, DEFAULT_MAX_SAMPLES, Step, Stop, StoppedIntegral, StoppingError,
+    ToleranceRun,
+};

@@ -1,7 +1,8 @@
 //! Product proposals: independent truncated 1-D densities, sampled by inverse CDF.
 
 use super::proposal::{Proposal, ProposalError};
-use statrs::distribution::{Beta, Cauchy, Continuous, ContinuousCDF, Exp, Normal};
+use crate::warp::{normal_cdf, normal_pdf, normal_quantile, normal_sf};
+use statrs::distribution::{Beta, Cauchy, Continuous, ContinuousCDF, Exp};
 use std::fmt;
 
 /// A 1-D density, one factor (marginal) of a [`ProductProposal`], by its statrs distribution.
@@ -35,10 +36,11 @@ pub enum Marginal {
     },
 }
 
-/// The statrs distribution behind a [`Marginal`].
+/// The distribution behind a [`Marginal`]: the normal by libm's `erfc` and Wichura's quantile
+/// (exact to an ulp or two; statrs 0.19's `erf` is `10⁻¹⁰` off), the others by statrs.
 #[derive(Clone, Copy, Debug)]
 enum Dist {
-    Normal(Normal),
+    Normal { mean: f64, std_dev: f64 },
     Exponential(Exp),
     Beta(Beta),
     Cauchy(Cauchy),
@@ -49,7 +51,12 @@ impl Dist {
         let bad = |e: &dyn fmt::Display| ProposalError::BadParameter(format!("{f:?}: {e}"));
         Ok(match f {
             Marginal::Normal { mean, std_dev } => {
-                Dist::Normal(Normal::new(mean, std_dev).map_err(|e| bad(&e))?)
+                if !(mean.is_finite() && std_dev.is_finite() && std_dev > 0.0) {
+                    return Err(bad(
+                        &"a normal needs a finite mean and a finite std_dev > 0",
+                    ));
+                }
+                Dist::Normal { mean, std_dev }
             }
             Marginal::Exponential { rate } => {
                 Dist::Exponential(Exp::new(rate).map_err(|e| bad(&e))?)
@@ -63,27 +70,50 @@ impl Dist {
         })
     }
 
+    /// `F(x)`.
     fn cdf(&self, x: f64) -> f64 {
         match self {
-            Dist::Normal(d) => d.cdf(x),
+            Dist::Normal { mean, std_dev } => normal_cdf((x - mean) / std_dev),
             Dist::Exponential(d) => d.cdf(x),
             Dist::Beta(d) => d.cdf(x),
             Dist::Cauchy(d) => d.cdf(x),
         }
     }
 
+    /// `1 − F(x)`, without the cancellation in the upper tail.
+    fn sf(&self, x: f64) -> f64 {
+        match self {
+            Dist::Normal { mean, std_dev } => normal_sf((x - mean) / std_dev),
+            Dist::Exponential(d) => d.sf(x),
+            Dist::Beta(d) => d.sf(x),
+            Dist::Cauchy(d) => d.sf(x),
+        }
+    }
+
+    /// `F⁻¹(p)`.
     fn inverse_cdf(&self, p: f64) -> f64 {
         match self {
-            Dist::Normal(d) => d.inverse_cdf(p),
+            Dist::Normal { mean, std_dev } => mean + std_dev * normal_quantile(p),
             Dist::Exponential(d) => d.inverse_cdf(p),
             Dist::Beta(d) => d.inverse_cdf(p),
             Dist::Cauchy(d) => d.inverse_cdf(p),
         }
     }
 
+    /// The `x` with `1 − F(x) = q`, without forming `1 − q` where a closed form exists.
+    fn inverse_sf(&self, q: f64) -> f64 {
+        match self {
+            Dist::Normal { mean, std_dev } => mean - std_dev * normal_quantile(q),
+            Dist::Exponential(d) => -q.ln() / d.rate(),
+            Dist::Cauchy(d) => d.location() + d.scale() * (std::f64::consts::PI * (0.5 - q)).tan(),
+            Dist::Beta(d) => d.inverse_cdf(1.0 - q),
+        }
+    }
+
+    /// `f(x)`.
     fn pdf(&self, x: f64) -> f64 {
         match self {
-            Dist::Normal(d) => d.pdf(x),
+            Dist::Normal { mean, std_dev } => normal_pdf((x - mean) / std_dev) / std_dev,
             Dist::Exponential(d) => d.pdf(x),
             Dist::Beta(d) => d.pdf(x),
             Dist::Cauchy(d) => d.pdf(x),
@@ -91,14 +121,31 @@ impl Dist {
     }
 }
 
-/// One factor of a [`ProductProposal`]: a family truncated to `[lo, hi]`.
+/// One factor of a [`ProductProposal`]: a family truncated to `[lo, hi]`. An interval in the
+/// upper half (`F(lo) > ½`) is measured and sampled by the survival function, `mass =
+/// S(lo) − S(hi)` and `x = S⁻¹(S(lo) − u·mass)`, so that a tail far from the centre keeps its
+/// digits (`F(hi) − F(lo)` would cancel to 0 there).
 #[derive(Clone, Copy, Debug)]
 struct Truncated {
     dist: Dist,
     lo: f64,
     hi: f64,
-    cdf_lo: f64,
+    /// `F(lo)`, or `S(lo)` for an upper interval.
+    start: f64,
     mass: f64,
+    upper: bool,
+}
+
+impl Truncated {
+    /// The point of quantile `u` within the interval.
+    fn warp(&self, u: f64) -> f64 {
+        let x = if self.upper {
+            self.dist.inverse_sf(self.start - u * self.mass)
+        } else {
+            self.dist.inverse_cdf(self.start + u * self.mass)
+        };
+        x.clamp(self.lo, self.hi)
+    }
 }
 
 /// A product of independent 1-D proposals, each a statrs family truncated to an interval, sampled
@@ -147,8 +194,14 @@ impl ProductProposal {
                     return Err(ProposalError::EmptyInterval { dim, lo, hi });
                 }
                 let dist = Dist::new(family)?;
-                let cdf_lo = dist.cdf(lo);
-                let mass = dist.cdf(hi) - cdf_lo;
+                let upper = dist.cdf(lo) > 0.5;
+                let (start, mass) = if upper {
+                    let s = dist.sf(lo);
+                    (s, s - dist.sf(hi))
+                } else {
+                    let c = dist.cdf(lo);
+                    (c, dist.cdf(hi) - c)
+                };
                 if mass.is_nan() || mass <= 0.0 {
                     return Err(ProposalError::NoMass { dim });
                 }
@@ -156,8 +209,9 @@ impl ProductProposal {
                     dist,
                     lo,
                     hi,
-                    cdf_lo,
+                    start,
                     mass,
+                    upper,
                 })
             })
             .collect::<Result<_, _>>()?;
@@ -173,7 +227,7 @@ impl Proposal for ProductProposal {
     fn sample(&self, u: &[f64], x: &mut [f64]) -> f64 {
         let mut density = 1.0;
         for ((x, &u), t) in x.iter_mut().zip(u).zip(&self.factors) {
-            *x = t.dist.inverse_cdf(t.cdf_lo + u * t.mass).clamp(t.lo, t.hi);
+            *x = t.warp(u);
             density *= t.dist.pdf(*x) / t.mass;
         }
         density

@@ -1,6 +1,6 @@
-//! Convergence studies: RMSE against N per sampler, with fitted log-log slopes beside theory.
+//! Convergence studies: RMSE against N per design, with fitted log-log slopes beside theory.
 //!
-//! For each sampler and each `N` of a geometric range (powers of two), `R` independent
+//! For each design (any [`Design`]: this crate's samplers or yours) and each `N` of a geometric range (powers of two), `R` independent
 //! randomizations of an `N`-point design each give an estimate `F̂ᵣ`, and
 //!
 //! ```text
@@ -8,19 +8,20 @@
 //! ```
 //!
 //! with `b` fitted by least squares and its standard error from the residuals. Theory
-//! ([`theory_slope`]): iid and Latin hypercube `−1/2`; jittered `−1/2 − 1/d` for smooth
+//! ([`Design::theory_slope`]): iid and Latin hypercube `−1/2`; jittered `−1/2 − 1/d` for smooth
 //! integrands and `−1/2 − 1/(2d)` across a discontinuity; scrambled Sobol `−3/2` smooth; randomized
 //! Halton `−1` smooth; both QMC `−1/2 − 1/(2d)` across a discontinuity.
 //!
-//! Every (sampler, N, replicate) is its own task with its own seed, evaluated on one thread,
+//! Every (design, N, replicate) is its own task with its own seed, evaluated on one thread,
 //! so results do not depend on the number of threads.
 
 use crate::estimate::{
     IntegrateError, Integrator, NonFinitePolicy, PointEstimator, evaluate_design,
 };
-use crate::sampler::{SamplerKind, Stratified};
+use crate::sampler::Design;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Why a study cannot run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -37,21 +38,21 @@ pub enum ConvergenceError {
     /// Fewer than 2 replicates (no RMSE spread), or more than [`MAX_STUDY_REPLICATES`].
     #[error("a study needs between 2 and 65536 replicates per N (got {0})")]
     Replicates(u32),
-    /// A sampler has fewer than two design sizes in the range: no slope.
+    /// A design has fewer than two sizes in the range: no slope.
     #[error(
         "{sampler} in {dim}-D has {sizes} design size(s) in the range (a slope needs 2); widen the range of N"
     )]
     TooFewSizes {
-        /// The sampler.
-        sampler: SamplerKind,
+        /// The design's label.
+        sampler: String,
         /// The dimension.
         dim: usize,
         /// Its sizes in the range.
         sizes: usize,
     },
-    /// No samplers.
-    #[error("at least one sampler is needed")]
-    NoSamplers,
+    /// No designs.
+    #[error("at least one sampler (design) is needed")]
+    NoDesigns,
     /// An integration failed (or a design of the study cannot be built).
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
@@ -77,10 +78,10 @@ pub struct ConvergenceRow {
 }
 
 /// One row of a study as a flat record (a CSV line): the sampler's fit beside each point.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConvergenceRecord {
-    /// The sampler.
-    pub sampler: SamplerKind,
+    /// The design's label.
+    pub sampler: String,
     /// The N asked for.
     pub requested: u64,
     /// Points per design.
@@ -93,8 +94,8 @@ pub struct ConvergenceRecord {
     pub slope: f64,
     /// Its standard error.
     pub slope_std_error: f64,
-    /// The rate theory predicts.
-    pub theory_slope: f64,
+    /// The rate theory predicts, where known.
+    pub theory_slope: Option<f64>,
 }
 
 /// Every point of every curve as flat records, curve by curve.
@@ -103,7 +104,7 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
         .iter()
         .flat_map(|c| {
             c.rows.iter().map(|r| ConvergenceRecord {
-                sampler: c.sampler,
+                sampler: c.sampler.clone(),
                 requested: r.requested,
                 samples: r.samples,
                 rmse: r.rmse,
@@ -116,29 +117,32 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
         .collect()
 }
 
-/// One sampler's curve and fit.
+/// One design's curve and fit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SamplerCurve {
-    /// The sampler.
-    pub sampler: SamplerKind,
+    /// The design's label.
+    pub sampler: String,
     /// The fitted slope `b` of log RMSE against log N.
     pub slope: f64,
     /// Its standard error (NaN with fewer than three usable points).
     pub slope_std_error: f64,
     /// The fitted intercept `a` (natural logarithms).
     pub intercept: f64,
-    /// The rate theory predicts.
-    pub theory_slope: f64,
+    /// The rate theory predicts, where known.
+    pub theory_slope: Option<f64>,
     /// The measured points.
     pub rows: Vec<ConvergenceRow>,
 }
 
 impl SamplerCurve {
-    /// A legend entry: the sampler, its fitted slope and the theoretical one.
+    /// A legend entry: the design, its fitted slope and the theoretical one.
     pub fn label(&self) -> String {
+        let theory = self
+            .theory_slope
+            .map_or(String::new(), |t| format!(" (theory {t:.2})"));
         format!(
-            "{}: slope {:.2} ± {:.2} (theory {:.2})",
-            self.sampler, self.slope, self.slope_std_error, self.theory_slope
+            "{}: slope {:.2} ± {:.2}{theory}",
+            self.sampler, self.slope, self.slope_std_error
         )
     }
 
@@ -148,19 +152,6 @@ impl SamplerCurve {
             .iter()
             .map(|r| (r.samples as f64, r.rmse))
             .collect()
-    }
-}
-
-/// The rate theory predicts for `sampler` in `dim` dimensions, for smooth integrands or across
-/// a discontinuity.
-pub fn theory_slope(sampler: SamplerKind, dim: usize, smooth: bool) -> f64 {
-    let d = dim as f64;
-    match (sampler, smooth) {
-        (SamplerKind::Uniform | SamplerKind::Lhs, _) => -0.5,
-        (SamplerKind::Stratified, true) => -0.5 - 1.0 / d,
-        (SamplerKind::Sobol, true) => -1.5,
-        (SamplerKind::Halton, true) => -1.0,
-        (_, false) => -0.5 - 0.5 / d,
     }
 }
 
@@ -174,13 +165,14 @@ pub fn theory_slope(sampler: SamplerKind, dim: usize, smooth: bool) -> f64 {
 ///
 /// let f = FnIntegrand::new(2, |x: &[f64]| (x[0] * x[1]).exp());
 /// let exact = 1.317_902_151_454_403_8; // ∫∫ e^{xy}
-/// let study = ConvergenceStudy::new(vec![SamplerKind::Uniform, SamplerKind::Sobol], 64, 4096, 32, 1).unwrap();
+/// let designs = vec![SamplerKind::Uniform.design(), SamplerKind::Sobol.design()];
+/// let study = ConvergenceStudy::new(designs, 64, 4096, 32, 1).unwrap();
 /// let curves = study.run(&f, exact, true, || {}).unwrap();
 /// assert!(curves[1].slope < curves[0].slope); // Sobol converges faster
 /// ```
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct ConvergenceStudy {
-    samplers: Vec<SamplerKind>,
+    designs: Vec<Arc<dyn Design>>,
     min_samples: u64,
     max_samples: u64,
     replicates: u32,
@@ -188,13 +180,13 @@ pub struct ConvergenceStudy {
 }
 
 impl ConvergenceStudy {
-    /// `replicates` designs of each size `N = min, 2·min, 4·min, … ≤ max` for each sampler.
+    /// `replicates` point sets of each size `N = min, 2·min, 4·min, … ≤ max` of each design.
     ///
     /// # Errors
     /// [`ConvergenceError`] for an empty or inverted range, a replicate count outside
-    /// `2..=MAX_STUDY_REPLICATES`, no samplers.
+    /// `2..=MAX_STUDY_REPLICATES`, no designs.
     pub fn new(
-        samplers: Vec<SamplerKind>,
+        designs: Vec<Arc<dyn Design>>,
         min_samples: u64,
         max_samples: u64,
         replicates: u32,
@@ -209,11 +201,11 @@ impl ConvergenceStudy {
         if !(2..=MAX_STUDY_REPLICATES).contains(&replicates) {
             return Err(ConvergenceError::Replicates(replicates));
         }
-        if samplers.is_empty() {
-            return Err(ConvergenceError::NoSamplers);
+        if designs.is_empty() {
+            return Err(ConvergenceError::NoDesigns);
         }
         Ok(ConvergenceStudy {
-            samplers,
+            designs,
             min_samples,
             max_samples,
             replicates,
@@ -221,18 +213,20 @@ impl ConvergenceStudy {
         })
     }
 
-    /// The design sizes for `sampler` in `dim` dimensions: `(requested, used)` for
-    /// `requested = min, 2·min, … ≤ max`, `used` the stratified sampler's grid count where it
-    /// differs (sizes that round to one already listed, or below 2, are left out).
-    pub fn sizes(&self, sampler: SamplerKind, dim: usize) -> Vec<(u64, u64)> {
+    /// The designs.
+    pub fn designs(&self) -> &[Arc<dyn Design>] {
+        &self.designs
+    }
+
+    /// The sizes of `design` in `dim` dimensions: `(requested, used)` for
+    /// `requested = min, 2·min, … ≤ max`, `used` the largest size not above it the design can
+    /// build (a jittered grid's `m^d`; sizes that round to one already listed, or below 2, are
+    /// left out).
+    pub fn sizes(&self, design: &dyn Design, dim: usize) -> Vec<(u64, u64)> {
         let mut sizes: Vec<(u64, u64)> = Vec::new();
         let mut n = self.min_samples;
         while n <= self.max_samples {
-            let size = if sampler == SamplerKind::Stratified {
-                Stratified::grid_count_at_most(n, dim)
-            } else {
-                n
-            };
+            let size = design.size_at_most(n, dim);
             if sizes.last().map(|s| s.1) != Some(size) && size >= 2 {
                 sizes.push((n, size));
             }
@@ -246,9 +240,9 @@ impl ConvergenceStudy {
 
     /// The number of designs the study evaluates (for progress bars).
     pub fn tasks(&self, dim: usize) -> u64 {
-        self.samplers
+        self.designs
             .iter()
-            .map(|&k| self.sizes(k, dim).len() as u64 * u64::from(self.replicates))
+            .map(|d| self.sizes(d.as_ref(), dim).len() as u64 * u64::from(self.replicates))
             .sum()
     }
 
@@ -268,28 +262,28 @@ impl ConvergenceStudy {
         let dim = est.dim();
         // Every sampler needs two sizes for a slope, and every size must be buildable:
         // checked before any work.
-        for &kind in &self.samplers {
-            let sizes = self.sizes(kind, dim);
+        for design in &self.designs {
+            let sizes = self.sizes(design.as_ref(), dim);
             if sizes.len() < 2 {
                 return Err(ConvergenceError::TooFewSizes {
-                    sampler: kind,
+                    sampler: design.label(),
                     dim,
                     sizes: sizes.len(),
                 });
             }
             for (_, n) in sizes {
-                Integrator::new(kind, n)
+                Integrator::with_design(design.clone(), n)
                     .seed(self.seed)
                     .build_sampler(dim, 0)
                     .map_err(IntegrateError::from)?;
             }
         }
         let tasks: Vec<(usize, u64, u32)> = self
-            .samplers
+            .designs
             .iter()
             .enumerate()
-            .flat_map(|(s, &k)| {
-                self.sizes(k, dim)
+            .flat_map(|(s, d)| {
+                self.sizes(d.as_ref(), dim)
                     .into_iter()
                     .flat_map(move |(_, n)| (0..self.replicates).map(move |r| (s, n, r)))
             })
@@ -297,7 +291,7 @@ impl ConvergenceStudy {
         let results: Vec<Result<(f64, f64), IntegrateError>> = tasks
             .par_iter()
             .map(|&(s, n, r)| {
-                let sampler = Integrator::new(self.samplers[s], n)
+                let sampler = Integrator::with_design(self.designs[s].clone(), n)
                     .seed(self.seed)
                     .build_sampler(dim, r)?;
                 let (acc, _) = evaluate_design(est, &sampler, NonFinitePolicy::Error)?;
@@ -312,9 +306,9 @@ impl ConvergenceStudy {
         let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
         let mut curves = Vec::new();
         let mut k = 0;
-        for &sampler in &self.samplers {
+        for design in &self.designs {
             let mut rows = Vec::new();
-            for (requested, n) in self.sizes(sampler, dim) {
+            for (requested, n) in self.sizes(design.as_ref(), dim) {
                 let reps = &results[k..k + self.replicates as usize];
                 k += self.replicates as usize;
                 let r = f64::from(self.replicates);
@@ -327,11 +321,11 @@ impl ConvergenceStudy {
             }
             let (slope, slope_std_error, intercept) = fit_log_log(&rows);
             curves.push(SamplerCurve {
-                sampler,
+                sampler: design.label(),
                 slope,
                 slope_std_error,
                 intercept,
-                theory_slope: theory_slope(sampler, dim, smooth),
+                theory_slope: design.theory_slope(dim, smooth),
                 rows,
             });
         }

@@ -17,8 +17,8 @@
 //! −71.633234291).
 
 use crate::name::UnknownName;
+use crate::warp::normal_quantile;
 use libm::erf;
-use statrs::distribution::{ContinuousCDF, Normal};
 use statrs::function::gamma::gamma;
 use std::f64::consts::PI;
 use std::fmt;
@@ -288,11 +288,10 @@ impl TestFunction {
                 }
             }
             Family::Keister => {
-                let n = Normal::standard();
                 let r2: f64 = x
                     .iter()
                     .map(|&x| {
-                        let y = n.inverse_cdf(x) * std::f64::consts::FRAC_1_SQRT_2;
+                        let y = normal_quantile(x) * std::f64::consts::FRAC_1_SQRT_2;
                         y * y
                     })
                     .sum();

@@ -1,10 +1,10 @@
-//! Variance tables: each sampler and variance-reduction method on one problem at equal cost.
+//! Variance tables: each design and variance-reduction method on one problem at equal cost.
 //!
 //! Every method gets `R` independent replicates of an estimate costing `N` integrand
 //! evaluations; the table reports the sample variance of those `R` estimates, their RMSE against
 //! the exact value, and the reduction factor `Var(iid) / Var(method)`. Methods:
 //!
-//! * each sampler, plain;
+//! * each design (any [`Design`]; the crate's five samplers by default), plain;
 //! * iid + antithetic pairs (`N/2` pairs `u`, `1 − u`);
 //! * iid + a linear control variate `g(u) = mean(u)` (known integral ½), β fitted per replicate.
 //!
@@ -16,10 +16,11 @@ use crate::estimate::{
     Antithetic, BadSample, ControlVariate, IntegrateError, Integrator, MeanVar, NonFinitePolicy,
     PointEstimator, evaluate_design,
 };
-use crate::sampler::{SamplerKind, Stratified};
+use crate::sampler::{Design, SamplerKind};
 use crate::stream::StreamKey;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// A variance-reduction method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -45,10 +46,10 @@ impl Method {
 }
 
 /// One row of a variance table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VarianceRow {
-    /// The sampler.
-    pub sampler: SamplerKind,
+    /// The design's label.
+    pub sampler: String,
     /// The method.
     pub method: Method,
     /// Integrand evaluations per estimate.
@@ -70,6 +71,9 @@ pub enum VarianceError {
     /// Fewer than 2 replicates or more than [`MAX_STUDY_REPLICATES`].
     #[error("a variance table needs between 2 and 65536 replicates per method (got {0})")]
     Replicates(u32),
+    /// No designs to compare.
+    #[error("a variance table needs at least one sampler (design)")]
+    NoDesigns,
     /// Fewer than 4 evaluations per estimate.
     #[error("a variance table needs at least 4 evaluations per estimate (got {0})")]
     Evaluations(u64),
@@ -104,7 +108,9 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
 }
 
 /// The variance table of `est` (output 0, exact value `exact`) at `evaluations` evaluations
-/// per estimate with `replicates` replicates for every sampler and method.
+/// per estimate with `replicates` replicates: each of `designs` plain, then iid uniform points
+/// with antithetic pairs and with the control variate. Reductions are relative to the first
+/// design (list iid uniform first, as [`SamplerKind::ALL`] does, for `Var(iid)/Var`).
 ///
 /// # Errors
 /// [`VarianceError`]: a replicate count outside `2..=MAX_STUDY_REPLICATES`, fewer than 4
@@ -113,6 +119,7 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
 pub fn variance_table(
     est: &(impl PointEstimator + ?Sized),
     exact: f64,
+    designs: &[Arc<dyn Design>],
     evaluations: u64,
     replicates: u32,
     seed: u64,
@@ -124,23 +131,24 @@ pub fn variance_table(
         return Err(VarianceError::Evaluations(evaluations));
     }
     let dim = est.dim();
-    let mut methods: Vec<(SamplerKind, Method)> = SamplerKind::ALL
-        .iter()
-        .map(|&k| (k, Method::Plain))
-        .collect();
-    methods.push((SamplerKind::Uniform, Method::Antithetic));
-    methods.push((SamplerKind::Uniform, Method::ControlVariate));
-    // The design size of each method: antithetic pairs cost two evaluations, and a jittered
-    // grid needs m^d points (the largest not above the budget).
-    let points = |kind: SamplerKind, method: Method| match method {
+    if designs.is_empty() {
+        return Err(VarianceError::NoDesigns);
+    }
+    let mut methods: Vec<(Arc<dyn Design>, Method)> =
+        designs.iter().map(|d| (d.clone(), Method::Plain)).collect();
+    methods.push((SamplerKind::Uniform.design(), Method::Antithetic));
+    methods.push((SamplerKind::Uniform.design(), Method::ControlVariate));
+    // The design size of each method: antithetic pairs cost two evaluations, and a design may
+    // need a particular size (a jittered grid's m^d, the largest not above the budget).
+    let points = |design: &dyn Design, method: Method| match method {
         Method::Antithetic => evaluations / 2,
-        _ if kind == SamplerKind::Stratified => Stratified::grid_count_at_most(evaluations, dim),
-        _ => evaluations,
+        _ => design.size_at_most(evaluations, dim),
     };
     let integrator = |m: usize| {
-        let (kind, method) = methods[m];
+        let (design, method) = &methods[m];
         // Methods use independent streams of the seed.
-        Integrator::new(kind, points(kind, method)).seed(StreamKey::new(seed).child(m as u64).get())
+        Integrator::with_design(design.clone(), points(design.as_ref(), *method))
+            .seed(StreamKey::new(seed).child(m as u64).get())
     };
     for m in 0..methods.len() {
         integrator(m)
@@ -174,12 +182,13 @@ pub fn variance_table(
     let mut rows: Vec<VarianceRow> = methods
         .iter()
         .zip(estimates.chunks(replicates as usize))
-        .map(|(&(sampler, method), est)| {
+        .map(|((design, method), est)| {
             let acc: MeanVar = est.iter().copied().collect();
+            let method = *method;
             VarianceRow {
-                sampler,
+                sampler: design.label(),
                 method,
-                evaluations: points(sampler, method)
+                evaluations: points(design.as_ref(), method)
                     * if method == Method::Antithetic { 2 } else { 1 },
                 mean: acc.mean().unwrap_or(f64::NAN),
                 variance: acc.variance().unwrap_or(f64::NAN),

@@ -1,9 +1,10 @@
 //! What to render and how: image size, samples, depth, sampler, direct-light strategy, outputs.
 
 use crate::name::UnknownName;
-use crate::sampler::{SamplerError, SamplerKind, Scramble};
+use crate::sampler::{Design, SamplerError, SamplerKind};
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 /// How direct light is estimated at each path vertex.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,10 +56,10 @@ impl FromStr for LightStrategy {
 /// use mcint::render::RenderOptions;
 /// use mcint::sampler::SamplerKind;
 ///
-/// let opts = RenderOptions { sampler: SamplerKind::Halton, ..RenderOptions::new(64, 64, 16) };
+/// let opts = RenderOptions { design: SamplerKind::Halton.design(), ..RenderOptions::new(64, 64, 16) };
 /// assert_eq!((opts.max_depth, opts.terms), (7, false));
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct RenderOptions {
     /// Image width.
     pub width: u32,
@@ -68,10 +69,9 @@ pub struct RenderOptions {
     pub spp: u32,
     /// Bounces: the series keeps `R⁰ … R^max_depth`.
     pub max_depth: u32,
-    /// The sampler for every 2-D pair.
-    pub sampler: SamplerKind,
-    /// Its randomization (`None`: the sampler's default).
-    pub scramble: Option<Scramble>,
+    /// The design of every pixel's 2-D point sets, one per pair of dimensions: any
+    /// [`Design`], this crate's samplers or yours.
+    pub design: Arc<dyn Design>,
     /// The seed.
     pub seed: u64,
     /// Direct-light estimation.
@@ -95,8 +95,7 @@ impl RenderOptions {
             height,
             spp,
             max_depth: 7,
-            sampler: SamplerKind::Sobol,
-            scramble: None,
+            design: SamplerKind::Sobol.design(),
             seed: 0,
             strategy: LightStrategy::Mis,
             russian_roulette: None,
@@ -133,13 +132,8 @@ impl RenderOptions {
         if self.width == 0 || self.height == 0 || self.spp == 0 {
             return Err(RenderError::Empty);
         }
-        self.sampler
-            .build_scrambled(
-                2,
-                u64::from(self.spp),
-                0,
-                self.scramble.or(self.sampler.default_scramble()),
-            )
+        self.design
+            .build(2, u64::from(self.spp), 0)
             .map_err(RenderError::Sampler)?;
         let bytes = self.memory(threads);
         if bytes > Self::MAX_BYTES {

@@ -53,11 +53,10 @@ impl PixelSamples {
     /// Builds pair `k`'s design for the current pixel.
     fn fill(&mut self, opts: &RenderOptions, k: usize) {
         let spp = self.spp;
-        let scramble = opts.scramble.or(opts.sampler.default_scramble());
         let key = self.pixel.child(k as u64).get();
         let design = opts
-            .sampler
-            .build_scrambled(2, spp as u64, key, scramble)
+            .design
+            .build(2, spp as u64, key)
             .expect("the design was checked before rendering");
         // The whole design by the fast block path, then shuffled into place: the film pair keeps
         // its order, the others are permuted against it.

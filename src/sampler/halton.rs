@@ -1,7 +1,7 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
 use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
-use crate::hash::{splitmix, unit_f64};
+use crate::hash::splitmix;
 use crate::stream::StreamKey;
 
 /// The Halton sequence (Halton 1960): coordinate `j` of point `i` is the radical inverse of `i`
@@ -15,17 +15,23 @@ use crate::stream::StreamKey;
 /// `b^m` points put exactly one point in each interval `[k b^-m, (k+1) b^-m)` of dimension `j`.
 ///
 /// # Scrambling
-/// With `scramble = true` every digit position `k < D` of every dimension (`D` digits cover all
-/// indices below `n`) gets its own uniformly random permutation `σⱼ,ₖ` of `0..b`, and the part
-/// below the last digit is a uniform random tail `u`:
+/// With `scramble = true` every digit position `k` of every dimension gets its own uniformly
+/// random permutation `σⱼ,ₖ` of `0..b` (Owen's random digit scramble, without nesting):
 ///
 /// ```text
-/// x = Σ_{k<D} σⱼ,ₖ(dₖ) b^-(k+1) + u b^-D.
+/// x = Σₖ σⱼ,ₖ(dₖ) b^-(k+1),
 /// ```
 ///
-/// Each point is then exactly uniform on `[0, 1)^d` (so estimates are unbiased), the
+/// the digits beyond those of `i` (all zero) contributing `σⱼ,ₖ(0)`, down to the last bit of
+/// a double. Each point is then exactly uniform on `[0, 1)^d` (so estimates are unbiased), the
 /// one-point-per-interval structure is kept, and the well-known correlations between high
-/// dimensions of the plain sequence are broken.
+/// dimensions of the plain sequence are broken. Every `σⱼ,ₖ` is a pure function of
+/// `(seed, j, k)`: `σ(0)` a uniform digit, the other images a Fisher–Yates shuffle of the rest,
+/// from the crate's counter-based hash.
+///
+/// # Extensible
+/// Point `i` does not depend on `n`, bit for bit: a design of `2n` points starts with the
+/// design of `n` ([`Growth::Extensible`](super::Growth)).
 ///
 /// # Convergence
 /// Discrepancy `O((log n)^d / n)`: error `O(n^-1 (log n)^d)` for `f` of bounded variation.
@@ -47,9 +53,9 @@ pub struct Halton {
     dim: usize,
     n: u64,
     radices: Vec<Radix>,
-    /// The digit permutations `σⱼ,ₖ`, `[offsetⱼ + k·bⱼ + digit]`; `None` when unscrambled.
+    /// The digit permutations `σⱼ,ₖ` of the digits indices below `n` can have,
+    /// `[offsetⱼ + k·bⱼ + digit]`; `None` when unscrambled.
     perms: Option<Vec<u16>>,
-    tail_key: u64,
 }
 
 /// What one dimension needs to take digits in its base.
@@ -60,10 +66,14 @@ struct Radix {
     magic: u64,
     /// `D`, the digits that indices below `n` can have.
     digits: usize,
-    /// `b^D` as a double (exact: below 2^53).
+    /// `b^E` as a double, `E` the digits of indices below `2^32`: exact, below `2^53`.
     scale: f64,
-    /// `b^(D-1)`, the integer weight of the first digit.
+    /// `b^(E-1)`, the integer weight of the first digit.
     top_weight: u64,
+    /// `Σ_{D ≤ k < E} σₖ(0) b^(E-1-k)`: the digits `D … E−1`, zero in every index below `n`.
+    fixed: u64,
+    /// `Σ_{k ≥ E} σₖ(0) b^(E-1-k)` in `[0, 1)`: the scrambled digits below the last.
+    tail: f64,
     /// Where this dimension's permutations start.
     offset: usize,
 }
@@ -75,6 +85,35 @@ impl Radix {
         (q, i - q * self.base)
     }
 }
+
+/// The digit permutation `σⱼ,ₖ` of base `b` from its stream (see [`Halton`]): `σ(0)` a uniform
+/// digit, then the other digits shuffled into `σ(1) … σ(b−1)` by Fisher–Yates. A uniformly
+/// random permutation (the image of 0 uniform, the rest uniform given it), with `σ(0)` known
+/// without the shuffle. Each draw is `⌊x·m/2^64⌋` of a 64-bit hash `x` (Lemire 2019), uniform up
+/// to a bias below `2^-51`.
+fn digit_permutation(key: StreamKey, base: usize, out: &mut [u16]) {
+    let key = key.get();
+    let draw =
+        |counter: u64, m: usize| ((u128::from(splitmix(key, counter)) * m as u128) >> 64) as usize;
+    let zero = draw(0, base);
+    out[0] = zero as u16;
+    let rest = &mut out[1..];
+    for (slot, d) in rest.iter_mut().zip((0..base).filter(|&d| d != zero)) {
+        *slot = d as u16;
+    }
+    for i in (1..rest.len()).rev() {
+        rest.swap(i, draw(i as u64, i + 1));
+    }
+}
+
+/// `σⱼ,ₖ(0)` alone: the first draw of [`digit_permutation`].
+fn image_of_zero(key: StreamKey, base: u64) -> u64 {
+    ((u128::from(splitmix(key.get(), 0)) * u128::from(base)) >> 64) as u64
+}
+
+/// Points per block of [`Halton::fill`]: each block is filled column by column, so that its
+/// rows stay in cache.
+const BLOCK: usize = 256;
 
 impl Halton {
     /// The largest dimension (the number of prime bases).
@@ -90,15 +129,47 @@ impl Halton {
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
         check_common(SamplerKind::Halton, dim, n, Self::MAX_SAMPLES)?;
+        let digits_below = |bound: u64, base: u64| {
+            let (mut digits, mut power) = (1, base);
+            while power < bound {
+                power *= base;
+                digits += 1;
+            }
+            (digits, power)
+        };
+        let stream = StreamKey::new(seed).child(5);
         let mut offset = 0;
+        let mut perms = Vec::new();
+        let mut scratch = Vec::new();
         let radices: Vec<Radix> = first_primes(dim)
             .into_iter()
-            .map(|base| {
-                let mut digits = 1;
-                let mut power = base;
-                while power < n {
-                    power *= base;
-                    digits += 1;
+            .enumerate()
+            .map(|(j, base)| {
+                let (digits, _) = digits_below(n, base);
+                let (all, power) = digits_below(Self::MAX_SAMPLES, base);
+                let key = |k: usize| stream.child(j as u64).child(k as u64);
+                let (mut fixed, mut tail) = (0, 0.0);
+                if scramble {
+                    let mut weight = power / base;
+                    for k in 0..all {
+                        if k >= digits {
+                            fixed += image_of_zero(key(k), base) * weight;
+                        }
+                        weight /= base;
+                    }
+                    // Digits below the last, while they still change a double.
+                    let mut scale = 1.0 / base as f64;
+                    let mut k = all;
+                    while scale > f64::EPSILON * 0.25 {
+                        tail += image_of_zero(key(k), base) as f64 * scale;
+                        scale /= base as f64;
+                        k += 1;
+                    }
+                    scratch.resize(base as usize, 0);
+                    for k in 0..digits {
+                        digit_permutation(key(k), base as usize, &mut scratch);
+                        perms.extend_from_slice(&scratch);
+                    }
                 }
                 let radix = Radix {
                     base,
@@ -106,19 +177,19 @@ impl Halton {
                     digits,
                     scale: power as f64,
                     top_weight: power / base,
+                    fixed,
+                    tail,
                     offset,
                 };
                 offset += digits * base as usize;
                 radix
             })
             .collect();
-        let perms = scramble.then(|| digit_permutations(&radices, StreamKey::new(seed).child(5)));
         Ok(Halton {
             dim,
             n,
             radices,
-            perms,
-            tail_key: StreamKey::new(seed).child(6).get(),
+            perms: scramble.then_some(perms),
         })
     }
 
@@ -130,8 +201,7 @@ impl Halton {
     /// Writes coordinate `j` of points `start, start + 1, …` into `out` (stride `dim`), stepping
     /// the digits of the index like an odometer: on average `b/(b-1)` digit updates per point.
     ///
-    /// `sigma(k, d)` is the value of digit `d` at position `k`, `tail(i)` the fraction below the
-    /// last digit of point `i`.
+    /// `sigma(k, d)` is the value of digit `d` at position `k`.
     #[inline(always)]
     fn fill_column(
         &self,
@@ -139,13 +209,12 @@ impl Halton {
         start: u64,
         out: &mut [f64],
         sigma: impl Fn(usize, u64) -> u64,
-        tail: impl Fn(u64) -> f64,
     ) {
         let r = &self.radices[j];
         let mut digits = [0u64; 64];
         let digits = &mut digits[..r.digits];
-        // value = Σ σₖ(dₖ) b^(D-1-k), an integer below b^D < 2^53.
-        let mut value = 0u64;
+        // value = Σ σₖ(dₖ) b^(E-1-k) over all E digits, an integer below b^E < 2^53.
+        let mut value = r.fixed;
         let mut rest = start;
         let mut weight = r.top_weight;
         for (k, d) in digits.iter_mut().enumerate() {
@@ -157,8 +226,7 @@ impl Halton {
         }
         let rows = out.len() / self.dim;
         for p in 0..rows {
-            let i = start + p as u64;
-            out[p * self.dim + j] = ((value as f64 + tail(i)) / r.scale).min(ONE_MINUS_EPSILON);
+            out[p * self.dim + j] = ((value as f64 + r.tail) / r.scale).min(ONE_MINUS_EPSILON);
             if p + 1 == rows {
                 break;
             }
@@ -176,31 +244,6 @@ impl Halton {
             }
         }
     }
-}
-
-/// The digit permutations `σⱼ,ₖ` of every dimension `j` and digit position `k`, laid out as
-/// [`Halton::perms`]: each a Fisher–Yates shuffle of `0..bⱼ` driven by the counter-based
-/// SplitMix64 stream of `key`, so that a seed means the same permutations on every platform and
-/// in every release (no generator whose algorithm may change). The index of each swap is
-/// `⌊x·(i + 1)/2^64⌋` of a 64-bit hash `x` (Lemire 2019), uniform up to a bias below `2^-51`.
-fn digit_permutations(radices: &[Radix], key: StreamKey) -> Vec<u16> {
-    let key = key.get();
-    let mut perms = Vec::with_capacity(radices.iter().map(|r| r.digits * r.base as usize).sum());
-    let mut counter = 0u64;
-    for r in radices {
-        for _ in 0..r.digits {
-            let start = perms.len();
-            perms.extend(0..r.base as u16);
-            let perm = &mut perms[start..];
-            for i in (1..perm.len()).rev() {
-                let x = splitmix(key, counter);
-                counter += 1;
-                let j = ((u128::from(x) * (i as u128 + 1)) >> 64) as usize;
-                perm.swap(i, j);
-            }
-        }
-    }
-    perms
 }
 
 /// The first `count` primes, by trial division (the 1000th prime is 7919).
@@ -237,22 +280,19 @@ impl Sampler for Halton {
     fn fill(&self, start: u64, out: &mut [f64]) {
         debug_assert!(out.len().is_multiple_of(self.dim));
         debug_assert!(start + (out.len() / self.dim) as u64 <= self.n.max(1));
-        for j in 0..self.dim {
-            match &self.perms {
-                Some(perms) => {
-                    let r = self.radices[j];
-                    let base = r.base as usize;
-                    let key = self.tail_key;
-                    let dim = self.dim as u64;
-                    self.fill_column(
-                        j,
-                        start,
-                        out,
-                        |k, d| u64::from(perms[r.offset + k * base + d as usize]),
-                        |i| unit_f64(splitmix(key, i * dim + j as u64)),
-                    );
+        for (b, block) in out.chunks_mut(BLOCK * self.dim).enumerate() {
+            let first = start + (b * BLOCK) as u64;
+            for j in 0..self.dim {
+                match &self.perms {
+                    Some(perms) => {
+                        let r = self.radices[j];
+                        let base = r.base as usize;
+                        self.fill_column(j, first, block, |k, d| {
+                            u64::from(perms[r.offset + k * base + d as usize])
+                        });
+                    }
+                    None => self.fill_column(j, first, block, |_, d| d),
                 }
-                None => self.fill_column(j, start, out, |_, d| d, |_| 0.0),
             }
         }
     }
@@ -278,6 +318,8 @@ mod tests {
                 digits: 1,
                 scale: 1.0,
                 top_weight: 1,
+                fixed: 0,
+                tail: 0.0,
                 offset: 0,
             };
             for i in [0u64, 1, base - 1, base, 12345, u32::MAX as u64] {

@@ -33,6 +33,7 @@
 //! assert!(hits.iter().all(|&h| h == 1));
 //! ```
 
+mod design;
 mod error;
 mod halton;
 mod lhs;
@@ -40,6 +41,7 @@ mod sobol;
 mod stratified;
 mod uniform;
 
+pub use design::{Builtin, Design, Growth};
 pub use error::SamplerError;
 
 use crate::name::UnknownName;
@@ -51,6 +53,7 @@ pub use uniform::Uniform;
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 /// The largest dimension of the samplers without a table (uniform, stratified, Latin
 /// hypercube): `2^16`. Buffers hold blocks of points, `8·d` bytes each, so this keeps every
@@ -264,7 +267,8 @@ impl FromStr for SamplerKind {
     }
 }
 
-/// Any sampler of this crate, chosen at run time (a tagged union, as pbrt's `Sampler`).
+/// Any sampler, chosen at run time: one of this crate's (a tagged union, as pbrt's `Sampler`),
+/// or one of a user's [`Design`]s.
 #[derive(Clone, Debug)]
 pub enum AnySampler {
     /// See [`Uniform`].
@@ -277,18 +281,21 @@ pub enum AnySampler {
     Sobol(Sobol),
     /// See [`Halton`].
     Halton(Halton),
+    /// A sampler of some other design.
+    Custom(Arc<dyn Sampler>),
 }
 
 impl AnySampler {
-    /// Which sampler this is.
-    pub fn kind(&self) -> SamplerKind {
-        match self {
+    /// Which of this crate's samplers this is (`None` for a custom one).
+    pub fn kind(&self) -> Option<SamplerKind> {
+        Some(match self {
             AnySampler::Uniform(_) => SamplerKind::Uniform,
             AnySampler::Stratified(_) => SamplerKind::Stratified,
             AnySampler::Lhs(_) => SamplerKind::Lhs,
             AnySampler::Sobol(_) => SamplerKind::Sobol,
             AnySampler::Halton(_) => SamplerKind::Halton,
-        }
+            AnySampler::Custom(_) => return None,
+        })
     }
 
     fn inner(&self) -> &dyn Sampler {
@@ -298,6 +305,7 @@ impl AnySampler {
             AnySampler::Lhs(s) => s,
             AnySampler::Sobol(s) => s,
             AnySampler::Halton(s) => s,
+            AnySampler::Custom(s) => s.as_ref(),
         }
     }
 }

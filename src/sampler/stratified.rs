@@ -66,6 +66,17 @@ impl Stratified {
         checked_pow(integer_root(n.max(1), dim.max(1)), dim.max(1)).unwrap_or(1)
     }
 
+    /// The smallest valid design size not below `n`: `⌈n^(1/d)⌉^d`, or `None` past `u64`.
+    pub fn grid_count_at_least(n: u64, dim: usize) -> Option<u64> {
+        let below = Self::grid_count_at_most(n, dim);
+        if below >= n {
+            return Some(below);
+        }
+        let m = integer_root(n.max(1), dim.max(1));
+        m.checked_add(1)
+            .and_then(|next| checked_pow(next, dim.max(1)))
+    }
+
     /// Cells per axis, `m = n^(1/d)`.
     pub fn cells_per_axis(&self) -> u64 {
         self.m

@@ -67,7 +67,13 @@ pub fn coverage(
 ) -> f64 {
     let covered = (0..trials)
         .filter(|&seed| {
-            let r = integrator.seed(seed).run(est).unwrap().remove(0).estimate;
+            let r = integrator
+                .clone()
+                .seed(seed)
+                .run(est)
+                .unwrap()
+                .remove(0)
+                .estimate;
             let (lo, hi) = r.interval(0.95);
             lo <= exact && exact <= hi
         })

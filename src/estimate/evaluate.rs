@@ -1,0 +1,282 @@
+//! Evaluating a point estimator over ranges of points, in parallel, deterministically.
+//!
+//! Points are cut into fixed chunks of `CHUNK` points, whatever the number of threads; each chunk
+//! is summarized in blocks of `BLOCK` points ([`MeanVar::from_slice`]) and the chunks of a range
+//! merge pairwise in chunk order, so every result is bit-identical for any thread count. Each
+//! worker keeps its buffers from chunk to chunk: nothing is allocated per point.
+
+use super::error::IntegrateError;
+use super::integrator::NonFinitePolicy;
+use super::mean_var::MeanVar;
+use super::point_estimator::{BadSample, PointEstimator};
+use crate::sampler::Sampler;
+use rayon::prelude::*;
+
+/// Points per parallel task: small enough that a range of `10⁵` points keeps two threads busy,
+/// large enough that the task's overhead is a few per cent of its work.
+pub(crate) const CHUNK: u64 = 1024;
+/// Points per sampler fill inside a task.
+const BLOCK: usize = 256;
+
+/// What a range of one replicate's points added up to: per-output accumulators and the count of
+/// non-finite values left out.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Accumulated {
+    pub acc: Vec<MeanVar>,
+    pub nonfinite: u64,
+}
+
+impl Accumulated {
+    /// Nothing yet, for `k` outputs.
+    pub fn empty(k: usize) -> Self {
+        Accumulated {
+            acc: vec![MeanVar::new(); k],
+            nonfinite: 0,
+        }
+    }
+
+    /// Adds what `other` accumulated (a later range of the same replicate).
+    pub fn merge(&mut self, other: &Accumulated) {
+        for (a, b) in self.acc.iter_mut().zip(&other.acc) {
+            a.merge(b);
+        }
+        self.nonfinite += other.nonfinite;
+    }
+
+    /// The chunks' accumulators merged pairwise, in chunk order.
+    fn pairwise(chunks: &[Accumulated], k: usize) -> Accumulated {
+        Accumulated {
+            acc: (0..k)
+                .map(|j| {
+                    let column: Vec<MeanVar> = chunks.iter().map(|c| c.acc[j]).collect();
+                    MeanVar::merge_pairwise(&column)
+                })
+                .collect(),
+            nonfinite: chunks.iter().map(|c| c.nonfinite).sum(),
+        }
+    }
+}
+
+/// One worker's buffers.
+struct Buffers {
+    points: Vec<f64>,
+    values: Vec<f64>,
+    scratch: Vec<f64>,
+    out: Vec<f64>,
+}
+
+impl Buffers {
+    fn new(est: &(impl PointEstimator + ?Sized)) -> Self {
+        let (dim, k) = (est.dim(), est.outputs());
+        Buffers {
+            points: vec![0.0; BLOCK * dim],
+            values: vec![0.0; BLOCK * k],
+            scratch: vec![0.0; est.scratch_len()],
+            out: vec![0.0; k],
+        }
+    }
+}
+
+/// Points `start..end` of every sampler in `samplers` (one per replicate), in parallel over
+/// (replicate, chunk) tasks: each replicate's accumulators.
+///
+/// # Errors
+/// The first failing point's [`IntegrateError`], in task order.
+pub(crate) fn evaluate_replicates(
+    est: &(impl PointEstimator + ?Sized),
+    samplers: &[impl Sampler],
+    start: u64,
+    end: u64,
+    policy: NonFinitePolicy,
+) -> Result<Vec<Accumulated>, IntegrateError> {
+    let chunks = chunk_count(start, end);
+    let parts: Vec<Result<Accumulated, IntegrateError>> = (0..samplers.len() as u64 * chunks)
+        .into_par_iter()
+        .map_init(
+            || Buffers::new(est),
+            |buffers, task| {
+                let sampler = &samplers[(task / chunks) as usize];
+                let (a, b) = chunk_range(start, end, task % chunks);
+                run_chunk(est, sampler, a, b, policy, buffers)
+            },
+        )
+        .collect();
+    let parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
+    Ok(parts
+        .chunks(chunks.max(1) as usize)
+        .map(|tasks| Accumulated::pairwise(tasks, est.outputs()))
+        .collect())
+}
+
+/// The values of the points of a Gray-code-ordered base-2 digital sequence (point `i` is the
+/// net's point `gray(i) = i ⊕ (i >> 1)`, as [`Sobol`](crate::sampler::Sobol)) that form the
+/// net points `start..start + len` in natural order, in parallel. `start` is 0 or a power of
+/// two at least `len`, and `len` a power of two, so that those points are the sequence's points
+/// `start..start + len` too.
+///
+/// The values are laid out in blocks of `B = min(CHUNK, len)` net points: block `b` holds
+/// output `j` of net point `start + b·B + t` at `out[b·B·k + j·B + t]` (for one output, plain
+/// natural order). Block `b` is the Gray image of the sequence's chunk `gray⁻¹(start/B + b)`:
+/// the workers write disjoint blocks, with no scatter pass and no copy.
+///
+/// # Errors
+/// The first failing point's [`IntegrateError`], in block order.
+pub(crate) fn evaluate_natural(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    start: u64,
+    out: &mut [f64],
+) -> Result<(), IntegrateError> {
+    let (dim, k) = (est.dim(), est.outputs());
+    let len = out.len() / k;
+    debug_assert!(len.is_power_of_two() && (start == 0 || start as usize >= len));
+    let block = (CHUNK as usize).min(len);
+    let bits = block.trailing_zeros();
+    let results: Vec<Result<(), IntegrateError>> = out
+        .par_chunks_mut(block * k)
+        .enumerate()
+        .map_init(
+            || Buffers::new(est),
+            |b, (rel, values)| {
+                let chunk = inverse_gray((start >> bits) + rel as u64);
+                let first = chunk << bits;
+                // Bit `bits − 1` of the Gray code mixes in the chunk's lowest bit.
+                let flip = ((chunk & 1) as usize) << (bits.max(1) - 1) & (block - 1);
+                let mut t = 0;
+                while t < block {
+                    let m = BLOCK.min(block - t);
+                    let pts = &mut b.points[..m * dim];
+                    sampler.fill(first + t as u64, pts);
+                    for (p, u) in pts.chunks_exact(dim).enumerate() {
+                        est.eval(u, &mut b.scratch, &mut b.out)
+                            .map_err(|e| bad_sample(e, &b.scratch, dim))?;
+                        let local = t + p;
+                        let place = (local ^ (local >> 1)) ^ flip;
+                        for (j, &v) in b.out.iter().enumerate() {
+                            values[j * block + place] = v;
+                        }
+                    }
+                    t += m;
+                }
+                Ok(())
+            },
+        )
+        .collect();
+    results.into_iter().collect()
+}
+
+/// The index whose Gray code is `g`: the prefix XOR `g ⊕ g>>1 ⊕ g>>2 ⊕ …`.
+fn inverse_gray(mut g: u64) -> u64 {
+    let mut shift = 1;
+    while shift < 64 {
+        g ^= g >> shift;
+        shift <<= 1;
+    }
+    g
+}
+
+/// Evaluates every point of one design on the calling thread: per-output accumulators (chunks
+/// merged pairwise, exactly as the integrator merges them) and the non-finite count.
+///
+/// The building block for studies that run many small designs in parallel (one per task),
+/// such as convergence sweeps.
+///
+/// # Errors
+/// [`IntegrateError::NonFinite`] and [`IntegrateError::ZeroPdf`] as for
+/// [`Integrator::run`](super::Integrator::run).
+pub fn evaluate_design(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    policy: NonFinitePolicy,
+) -> Result<(Vec<MeanVar>, u64), IntegrateError> {
+    let n = sampler.num_points();
+    let mut buffers = Buffers::new(est);
+    let parts = (0..chunk_count(0, n))
+        .map(|c| {
+            let (a, b) = chunk_range(0, n, c);
+            run_chunk(est, sampler, a, b, policy, &mut buffers)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let total = Accumulated::pairwise(&parts, est.outputs());
+    Ok((total.acc, total.nonfinite))
+}
+
+/// The chunks of `start..end`.
+fn chunk_count(start: u64, end: u64) -> u64 {
+    (end - start).div_ceil(CHUNK)
+}
+
+/// Chunk `c` of `start..end`.
+fn chunk_range(start: u64, end: u64, c: u64) -> (u64, u64) {
+    let a = start + c * CHUNK;
+    (a, (a + CHUNK).min(end))
+}
+
+/// The error of a bad sample, naming its point (left at the start of the scratch space).
+fn bad_sample(e: BadSample, scratch: &[f64], dim: usize) -> IntegrateError {
+    let point = scratch[..scratch.len().min(dim.max(1))].to_vec();
+    match e {
+        BadSample::NonFinite(value) => IntegrateError::NonFinite { point, value },
+        BadSample::ZeroPdf { f } => IntegrateError::ZeroPdf { point, f },
+    }
+}
+
+/// Evaluates points `start..end` of `sampler`: per-output accumulators and the non-finite count.
+///
+/// Values are gathered per block of `BLOCK` points (output-major), summarized exactly by two
+/// passes ([`MeanVar::from_slice`]) and merged into the chunk's accumulators: no division and no
+/// allocation per sample.
+fn run_chunk(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    start: u64,
+    end: u64,
+    policy: NonFinitePolicy,
+    b: &mut Buffers,
+) -> Result<Accumulated, IntegrateError> {
+    let dim = est.dim();
+    let k = est.outputs();
+    let mut total = Accumulated::empty(k);
+    let mut i = start;
+    while i < end {
+        let m = (BLOCK as u64).min(end - i) as usize;
+        let pts = &mut b.points[..m * dim];
+        sampler.fill(i, pts);
+        let mut kept = 0;
+        for u in pts.chunks_exact(dim) {
+            match est.eval(u, &mut b.scratch, &mut b.out) {
+                Ok(()) => {
+                    if let [v] = b.out[..] {
+                        b.values[kept] = v;
+                    } else {
+                        for (j, &v) in b.out.iter().enumerate() {
+                            b.values[j * BLOCK + kept] = v;
+                        }
+                    }
+                    kept += 1;
+                }
+                Err(BadSample::NonFinite(_)) if policy == NonFinitePolicy::Count => {
+                    total.nonfinite += 1;
+                }
+                Err(e) => return Err(bad_sample(e, &b.scratch, dim)),
+            }
+        }
+        for (j, a) in total.acc.iter_mut().enumerate() {
+            a.merge(&MeanVar::from_slice(&b.values[j * BLOCK..j * BLOCK + kept]));
+        }
+        i += m as u64;
+    }
+    Ok(total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_gray_inverts_gray() {
+        for i in [0u64, 1, 2, 3, 1023, 1024, 123_456_789, u64::MAX] {
+            assert_eq!(inverse_gray(i ^ (i >> 1)), i);
+        }
+    }
+}

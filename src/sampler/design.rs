@@ -1,0 +1,333 @@
+//! Designs: ways of building point sets, open to designs of your own.
+
+use super::{AnySampler, SamplerError, SamplerKind, Scramble, Stratified};
+use std::fmt;
+use std::sync::Arc;
+
+/// How a design's points behave as its size grows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Growth {
+    /// Point `i` of an `n`-point set does not depend on `n`: a set can grow from `n` to `2n`
+    /// points and keep every point evaluated so far (iid points, Sobol, Halton).
+    Extensible,
+    /// The whole set changes with `n` (a jittered grid, a Latin hypercube): growing means
+    /// starting again at a new valid size.
+    FixedSize,
+}
+
+/// A way of building point sets: given a dimension, a size and a seed it yields a [`Sampler`]
+/// of that many points, and it says what integrators need to know about its randomness and its
+/// sizes. [`SamplerKind`] and [`Builtin`] are designs; so can be any type of yours, and then
+/// `Integrator`, the convergence studies and the renderer run it with replicates, threads,
+/// bit-identical results, merging and plots, as they run mcint's own.
+///
+/// Seeds come from [`StreamKey`](crate::stream::StreamKey)s: two calls with distinct seeds must
+/// give independent randomizations (for a randomized design), and the same seed the same points.
+///
+/// [`Sampler`]: super::Sampler
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{FnIntegrand, Integrator};
+/// use mcint::sampler::{AnySampler, Design, Growth, Sampler, SamplerError};
+/// use std::sync::Arc;
+///
+/// /// n points on the diagonal of the unit square, shifted by a seeded offset (a toy design).
+/// #[derive(Debug)]
+/// struct Diagonal;
+///
+/// #[derive(Debug)]
+/// struct DiagonalPoints { n: u64, shift: f64 }
+///
+/// impl Sampler for DiagonalPoints {
+///     fn dim(&self) -> usize { 2 }
+///     fn num_points(&self) -> u64 { self.n }
+///     fn point(&self, i: u64, out: &mut [f64]) {
+///         let x = ((i as f64 + 0.5) / self.n as f64 + self.shift).fract();
+///         out.copy_from_slice(&[x, x]);
+///     }
+/// }
+///
+/// impl Design for Diagonal {
+///     fn label(&self) -> String { "diagonal".into() }
+///     fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
+///         assert_eq!(dim, 2);
+///         let shift = (seed >> 11) as f64 / (1u64 << 53) as f64;
+///         Ok(AnySampler::Custom(Arc::new(DiagonalPoints { n, shift })))
+///     }
+///     fn growth(&self) -> Growth { Growth::FixedSize }
+/// }
+///
+/// // ∫∫ (x + y)/2 = 1/2: an n-point shifted lattice on the diagonal errs by at most 1/(2n), and
+/// // the integrator replicates it 16 times for an error bar, as it does its own designs.
+/// let f = FnIntegrand::new(2, |x: &[f64]| 0.5 * (x[0] + x[1]));
+/// let r = Integrator::new(Diagonal, 64).run(&f).unwrap();
+/// assert!((r[0].estimate.mean - 0.5).abs() <= 0.5 / 64.0);
+/// assert_eq!(r[0].replicates, 16);
+/// ```
+pub trait Design: Send + Sync + fmt::Debug {
+    /// A name for tables, plots and JSON.
+    fn label(&self) -> String;
+
+    /// The `n`-point set of dimension `dim` chosen by `seed`.
+    ///
+    /// # Errors
+    /// [`SamplerError`] for a dimension or size the design cannot build.
+    fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError>;
+
+    /// Whether the points are random, so that independent seeds give independent
+    /// randomizations and replicates give error bars (default `true`; `false` for deterministic
+    /// sequences, which get no error bar).
+    fn randomized(&self) -> bool {
+        true
+    }
+
+    /// Whether the points are independent of each other (iid), so that one set's own variance
+    /// is an honest error estimate (default `false`: replicate it).
+    fn iid(&self) -> bool {
+        false
+    }
+
+    /// How the points behave as the set grows (default [`Growth::FixedSize`]).
+    fn growth(&self) -> Growth {
+        Growth::FixedSize
+    }
+
+    /// The largest size not above `n` the design can build in `dim` dimensions (default `n`;
+    /// a jittered grid needs `m^d`).
+    fn size_at_most(&self, n: u64, dim: usize) -> u64 {
+        let _ = dim;
+        n
+    }
+
+    /// The smallest size not below `n` the design can build in `dim` dimensions, `None` if there
+    /// is none (default `n`).
+    fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
+        let _ = dim;
+        Some(n)
+    }
+
+    /// Whether point `i` is the `i`-th point of a base-2 digital net in Gray-code order (as
+    /// Sobol's), so that the first `2^m` points form a net whose Walsh coefficients bound the
+    /// error (the `net` stopping criterion); default `false`.
+    fn digital_net(&self) -> bool {
+        false
+    }
+
+    /// A bound `Γ` on the variance gain over iid sampling, `Var μ̂ ≤ Γ σ²/n` for every
+    /// square-integrable integrand, in `dim` dimensions, where one is known (default `None`).
+    /// Used for the conservative interval of replicates that collapsed
+    /// ([`Degeneracy`](crate::estimate::Degeneracy)).
+    fn variance_gain(&self, dim: usize) -> Option<f64> {
+        let _ = dim;
+        None
+    }
+
+    /// The RMSE rate `b` in `RMSE ∝ n^b` theory predicts in `dim` dimensions, for smooth
+    /// integrands or across a discontinuity, where known (default `None`).
+    fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
+        let _ = (dim, smooth);
+        None
+    }
+}
+
+impl<D: Design + ?Sized> Design for Arc<D> {
+    fn label(&self) -> String {
+        (**self).label()
+    }
+    fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
+        (**self).build(dim, n, seed)
+    }
+    fn randomized(&self) -> bool {
+        (**self).randomized()
+    }
+    fn iid(&self) -> bool {
+        (**self).iid()
+    }
+    fn growth(&self) -> Growth {
+        (**self).growth()
+    }
+    fn size_at_most(&self, n: u64, dim: usize) -> u64 {
+        (**self).size_at_most(n, dim)
+    }
+    fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
+        (**self).size_at_least(n, dim)
+    }
+    fn digital_net(&self) -> bool {
+        (**self).digital_net()
+    }
+    fn variance_gain(&self, dim: usize) -> Option<f64> {
+        (**self).variance_gain(dim)
+    }
+    fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
+        (**self).theory_slope(dim, smooth)
+    }
+}
+
+/// One of this crate's samplers with an explicit randomization (`None` for the samplers that
+/// take none). [`SamplerKind`] alone is the same with the sampler's default randomization.
+///
+/// # Example
+/// ```
+/// use mcint::sampler::{Builtin, Design, SamplerKind, Scramble};
+///
+/// let plain = SamplerKind::Sobol.scrambled(Scramble::None);
+/// assert!(!plain.randomized());
+/// assert_eq!(plain.label(), "sobol");
+/// assert!(Builtin::new(SamplerKind::Lhs, Some(Scramble::Owen)).is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Builtin {
+    kind: SamplerKind,
+    scramble: Option<Scramble>,
+}
+
+impl Builtin {
+    /// `kind` with `scramble`.
+    ///
+    /// # Errors
+    /// A scramble the sampler does not take, or none for a sequence that needs one.
+    pub fn new(kind: SamplerKind, scramble: Option<Scramble>) -> Result<Self, SamplerError> {
+        kind.build_scrambled(1, 1, 0, scramble)?;
+        Ok(Builtin { kind, scramble })
+    }
+
+    /// The sampler.
+    pub fn kind(&self) -> SamplerKind {
+        self.kind
+    }
+
+    /// Its randomization.
+    pub fn scramble(&self) -> Option<Scramble> {
+        self.scramble
+    }
+}
+
+impl From<SamplerKind> for Builtin {
+    fn from(kind: SamplerKind) -> Self {
+        Builtin {
+            kind,
+            scramble: kind.default_scramble(),
+        }
+    }
+}
+
+impl Design for Builtin {
+    fn label(&self) -> String {
+        self.kind.name().to_owned()
+    }
+
+    fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
+        self.kind.build_scrambled(dim, n, seed, self.scramble)
+    }
+
+    fn randomized(&self) -> bool {
+        self.scramble != Some(Scramble::None)
+    }
+
+    fn iid(&self) -> bool {
+        self.kind == SamplerKind::Uniform
+    }
+
+    fn growth(&self) -> Growth {
+        match self.kind {
+            SamplerKind::Uniform | SamplerKind::Sobol | SamplerKind::Halton => Growth::Extensible,
+            SamplerKind::Stratified | SamplerKind::Lhs => Growth::FixedSize,
+        }
+    }
+
+    fn size_at_most(&self, n: u64, dim: usize) -> u64 {
+        if self.kind == SamplerKind::Stratified {
+            Stratified::grid_count_at_most(n, dim)
+        } else {
+            n
+        }
+    }
+
+    fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
+        if self.kind == SamplerKind::Stratified {
+            Stratified::grid_count_at_least(n, dim)
+        } else {
+            Some(n)
+        }
+    }
+
+    fn digital_net(&self) -> bool {
+        self.kind == SamplerKind::Sobol
+    }
+
+    /// Owen-scrambled Sobol points in one or two dimensions are a scrambled `(0, m, s)`-net in
+    /// base 2, with `Γ ≤ 2^t ((b + 1)/(b − 1))^(s−1) = 3^(s−1)` (Owen 1998, "Scrambling Sobol'
+    /// and Niederreiter–Xing points"); iid points have `Γ = 1`, jittered grids `Γ ≤ 1`
+    /// (proportional stratification) and Latin hypercubes `Γ ≤ n/(n − 1) ≤ 2` (Owen 1997).
+    fn variance_gain(&self, dim: usize) -> Option<f64> {
+        match (self.kind, self.randomized()) {
+            (SamplerKind::Sobol, true) if dim <= 2 => Some(3f64.powi(dim as i32 - 1)),
+            (SamplerKind::Uniform | SamplerKind::Stratified, _) => Some(1.0),
+            (SamplerKind::Lhs, _) => Some(2.0),
+            _ => None,
+        }
+    }
+
+    fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
+        let d = dim as f64;
+        Some(match (self.kind, smooth) {
+            (SamplerKind::Uniform | SamplerKind::Lhs, _) => -0.5,
+            (SamplerKind::Stratified, true) => -0.5 - 1.0 / d,
+            (SamplerKind::Sobol, true) => -1.5,
+            (SamplerKind::Halton, true) => -1.0,
+            (_, false) => -0.5 - 0.5 / d,
+        })
+    }
+}
+
+impl Design for SamplerKind {
+    fn label(&self) -> String {
+        Builtin::from(*self).label()
+    }
+    fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
+        Builtin::from(*self).build(dim, n, seed)
+    }
+    fn randomized(&self) -> bool {
+        Builtin::from(*self).randomized()
+    }
+    fn iid(&self) -> bool {
+        Builtin::from(*self).iid()
+    }
+    fn growth(&self) -> Growth {
+        Builtin::from(*self).growth()
+    }
+    fn size_at_most(&self, n: u64, dim: usize) -> u64 {
+        Builtin::from(*self).size_at_most(n, dim)
+    }
+    fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
+        Builtin::from(*self).size_at_least(n, dim)
+    }
+    fn digital_net(&self) -> bool {
+        Builtin::from(*self).digital_net()
+    }
+    fn variance_gain(&self, dim: usize) -> Option<f64> {
+        Builtin::from(*self).variance_gain(dim)
+    }
+    fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
+        Builtin::from(*self).theory_slope(dim, smooth)
+    }
+}
+
+impl SamplerKind {
+    /// This sampler with its default randomization as a shared design, for lists of designs
+    /// (`SamplerKind::ALL.map(SamplerKind::design)`).
+    pub fn design(self) -> Arc<dyn Design> {
+        Arc::new(self)
+    }
+
+    /// This sampler with an explicit randomization, as a [`Design`]. A scramble the sampler
+    /// does not take is reported when the design is built ([`Builtin::new`] checks at once).
+    pub fn scrambled(self, scramble: Scramble) -> Builtin {
+        Builtin {
+            kind: self,
+            scramble: Some(scramble),
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! The integrator: evaluations per second on the 8-D Genz Gaussian (1 thread and all), and the
 //! per-sample overhead of `Integrator::integrate` on a trivial integrand against a hand-written
-//! fill-and-sum loop over the same scrambled Sobol points.
+//! fill-and-sum loop over the same scrambled Sobol points; runs to a tolerance.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mcint::estimate::{BoxDomain, Integrator};
@@ -60,5 +60,26 @@ fn overhead(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, genz, overhead);
+/// Keister's integrand in d = 3 to `±10⁻³` with the `net` criterion on Sobol points (16384
+/// points at seed 1; QMCPy's `CubQMCSobolG` takes 16384 as well, see
+/// `scripts/qmcpy_tolerance.py`), and to `±10⁻²` with the `clt` criterion on iid points.
+fn tolerance(c: &mut Criterion) {
+    let f = TestFunction::new(Family::Keister, 3, &[], &[]).unwrap();
+    let cube = BoxDomain::unit(3).unwrap();
+    let mut group = c.benchmark_group("tolerance_keister_d3");
+    for (kind, name, abs) in [
+        (SamplerKind::Sobol, "net_1e-3", 1e-3),
+        (SamplerKind::Uniform, "clt_1e-2", 1e-2),
+    ] {
+        let run = Integrator::new(kind, 1).seed(1).tolerance(abs, 0.0);
+        for (threads, pool) in one_and_all_threads().expect("thread pools") {
+            group.bench_function(BenchmarkId::new(name, format!("{threads}t")), |b| {
+                b.iter(|| pool.install(|| black_box(run.integrate(|x| f.eval(x), &cube).unwrap())))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, genz, overhead, tolerance);
 criterion_main!(benches);

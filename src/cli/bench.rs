@@ -148,6 +148,29 @@ fn discrepancy_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliRe
     Ok(())
 }
 
+/// Keister's integrand in d = 3 to a tolerance: the `net` criterion on Sobol points to
+/// `±10⁻³` (16384 points at seed 1) and the `clt` criterion on iid points to `±10⁻²` (about
+/// 4.8·10⁵ points): ms per run, on one and on all threads.
+fn tolerance_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
+    let keister = TestFunction::new(Family::Keister, 3, &[], &[])?;
+    let cube = BoxDomain::unit(3)?;
+    for (kind, workload, abs) in [
+        (SamplerKind::Sobol, "tolerance-net-1e-3", 1e-3),
+        (SamplerKind::Uniform, "tolerance-clt-1e-2", 1e-2),
+    ] {
+        let run = Integrator::new(kind, 1).seed(1).tolerance(abs, 0.0);
+        for &(threads, ref pool) in pools {
+            let secs = pool.install(|| {
+                best_of(|| {
+                    black_box(run.integrate(|x| keister.eval(x), &cube).ok());
+                })
+            });
+            rows.push(row(workload, kind.name(), 3, threads, secs * 1e3));
+        }
+    }
+    Ok(())
+}
+
 /// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
 /// second is 1e9 / ns_per_unit).
 fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
@@ -220,6 +243,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     }
     discrepancy_rows(&mut rows, &pools)?;
     integrate_rows(&mut rows, &pools)?;
+    tolerance_rows(&mut rows, &pools)?;
     render_rows(&mut rows, &pools)?;
     if dots {
         eprintln!();
@@ -238,7 +262,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             );
         }
         println!(
-            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray; discrepancy: ms per call)"
+            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray; discrepancy: ms per call; tolerance: ms per run of keister, d = 3)"
         );
     }
     Ok(())

@@ -111,12 +111,15 @@ fn directions(dim: usize) -> Cow<'static, [u32]> {
 /// The direction table of `dim` dimensions in this sampler's layout.
 fn lay_out(dim: usize) -> Vec<u32> {
     use sobol::params::JoeKuoD6;
-    static STANDARD: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
+    // Up to 1000 dimensions only the dimensions asked for are computed from the parsed
+    // parameters (a few microseconds); the extended table is computed once, whole.
+    static STANDARD: OnceLock<JoeKuoD6> = OnceLock::new();
     static EXTENDED: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
+    let standard;
     let table = if dim <= 1000 {
-        STANDARD.get_or_init(|| {
-            sobol::Sobol::<u32>::init_direction_vals::<u32>(1000, 32, &JoeKuoD6::standard())
-        })
+        let params = STANDARD.get_or_init(JoeKuoD6::standard);
+        standard = sobol::Sobol::<u32>::init_direction_vals::<u32>(dim, 32, params);
+        &standard
     } else {
         EXTENDED.get_or_init(|| {
             sobol::Sobol::<u32>::init_direction_vals::<u32>(

@@ -31,6 +31,7 @@
 #![forbid(unsafe_code)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod adaptive;
 pub mod discrepancy;
 pub mod estimate;
 pub mod experiment;

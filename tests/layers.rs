@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// The library's modules, lowest first: core utilities, the core (samplers, warps, estimators,
 /// discrepancies), then geometry → light → render → experiment → plot.
-const ORDER: [&str; 13] = [
+const ORDER: [&str; 14] = [
     "hash",
     "name",
     "io",
@@ -15,6 +15,7 @@ const ORDER: [&str; 13] = [
     "discrepancy",
     "warp",
     "estimate",
+    "adaptive",
     "geometry",
     "light",
     "render",

@@ -98,7 +98,8 @@ pub struct FunctionArgs {
     #[arg(long, default_value_t = 2, value_name = "D")]
     pub dim: usize,
     /// Test functions: a, one value for every dimension or D comma-separated values (default:
-    /// oscillatory 1, product-peak 5, corner-peak 1, gaussian 3, continuous 2, discontinuous 1).
+    /// oscillatory 1, product-peak 5, corner-peak 1, gaussian 3, continuous 2, discontinuous 1,
+    /// ridge 10).
     #[arg(
         long,
         value_delimiter = ',',

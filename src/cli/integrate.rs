@@ -1,10 +1,11 @@
 //! `mcint integrate`: a test function over the unit cube.
 
 use super::CliResult;
+use super::adaptive::{AdaptiveArgs, Run};
 use super::args::{EstimateArgs, FunctionArgs};
 use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
-use mcint::estimate::{BoxDomain, NonFinitePolicy};
+use mcint::estimate::{BoxDomain, FnIntegrand, NonFinitePolicy};
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
 use std::path::PathBuf;
@@ -12,7 +13,8 @@ use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// oscillatory, product-peak, corner-peak, gaussian, continuous, discontinuous or keister.
+    /// oscillatory, product-peak, corner-peak, gaussian, continuous, discontinuous, keister or
+    /// ridge.
     #[arg(long, value_name = "NAME")]
     function: Family,
     #[command(flatten)]
@@ -27,6 +29,8 @@ pub struct Args {
     state_out: Option<PathBuf>,
     #[command(flatten)]
     tolerance: ToleranceArgs,
+    #[command(flatten)]
+    adaptive: AdaptiveArgs,
 }
 
 pub fn run(args: Args, given: &[String]) -> CliResult {
@@ -34,6 +38,18 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     let f = args.params.function(args.function)?;
     if let Some(path) = &args.state_out {
         super::output::check_distinct(&[("--state-out", path)])?;
+    }
+    if let Some(method) = args.adaptive.method(given)? {
+        let run = Run {
+            method,
+            args: &args.adaptive,
+            tolerance: &args.tolerance,
+            seed: args.estimate.design.seed,
+            count_nonfinite: args.count_nonfinite,
+            exact: f.exact(),
+            json: args.estimate.output.json,
+        };
+        return run.run(&FnIntegrand::new(f.dim(), |x: &[f64]| f.eval(x)), start);
     }
     let cube = BoxDomain::unit(f.dim())?;
     let mut integrator = args.estimate.integrator()?;

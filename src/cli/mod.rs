@@ -1,6 +1,7 @@
 //! Argument definitions and dispatch: each subcommand parses its options, calls the library
 //! and prints; the work itself lives in `mcint::*`.
 
+mod adaptive;
 mod args;
 mod bench;
 mod converge;

@@ -17,7 +17,7 @@ fn pixel(s: &str) -> Result<[u32; 2], String> {
 #[derive(Debug, clap::Args)]
 pub struct ProblemArgs {
     /// pi, pixel, irradiance, or a test function: oscillatory, product-peak, corner-peak,
-    /// gaussian, continuous, discontinuous, keister.
+    /// gaussian, continuous, discontinuous, keister, ridge.
     #[arg(long, default_value = "pi", value_name = "NAME")]
     pub problem: ProblemKind,
     #[command(flatten)]

@@ -10,6 +10,14 @@
 //! | continuous | `exp(−Σ aᵢ|xᵢ − uᵢ|)` | `Πᵢ (2 − e^{−aᵢuᵢ} − e^{−aᵢ(1−uᵢ)})/aᵢ` |
 //! | discontinuous | `0 if x₁ > u₁ or x₂ > u₂, else exp(Σ aᵢxᵢ)` | `Πᵢ (e^{aᵢcᵢ} − 1)/aᵢ`, `cᵢ = uᵢ` for `i ≤ 2`, else 1 |
 //! | keister | `π^{d/2} cos(‖y‖)`, `yᵢ = Φ⁻¹(xᵢ)/√2` | `(2π^{d/2}/Γ(d/2)) ∫₀^∞ cos(r) e^{−r²} r^{d−1} dr` |
+//! | ridge | `(1/M) Σⱼ Πᵢ (aᵢ/√π) e^{−aᵢ²(xᵢ − cⱼᵢ)²}`, `cⱼᵢ = uᵢ + ½(j/(M−1) − ½)` | `(1/M) Σⱼ Πᵢ ½[erf(aᵢ(1 − cⱼᵢ)) + erf(aᵢcⱼᵢ)]` |
+//!
+//! The ridge is the diagonal ridge of vegas's documentation (Lepage 2021, "Adaptive
+//! multidimensional integration: VEGAS enhanced"): Gaussians of width `1/(a√2)` strung along
+//! the diagonal from `u − ¼` to `u + ¼`, integral ≈ 1 — `M = 100` of them where vegas uses
+//! 1000 (they overlap either way: neighbours are `0.005√d` apart, the width is 0.07 at
+//! `a = 10`). It is not separable, so a VEGAS map alone cannot follow it; adaptive
+//! stratification can.
 //!
 //! The Keister function is `∫_{R^d} cos(‖t‖) e^{−‖t‖²} dt` moved to the unit cube by the normal
 //! quantile; its exact value is a 1-D radial integral, evaluated here by Gauss–Legendre
@@ -41,11 +49,16 @@ pub enum Family {
     Discontinuous,
     /// Keister's `π^{d/2} cos(‖Φ⁻¹(x)‖/√2)`.
     Keister,
+    /// Lepage's diagonal ridge of [`RIDGE_PEAKS`] Gaussians.
+    Ridge,
 }
+
+/// The Gaussians along the ridge.
+pub const RIDGE_PEAKS: usize = 100;
 
 impl Family {
     /// Every family.
-    pub const ALL: [Family; 7] = [
+    pub const ALL: [Family; 8] = [
         Family::Oscillatory,
         Family::ProductPeak,
         Family::CornerPeak,
@@ -53,6 +66,7 @@ impl Family {
         Family::Continuous,
         Family::Discontinuous,
         Family::Keister,
+        Family::Ridge,
     ];
 
     /// The CLI name.
@@ -65,6 +79,7 @@ impl Family {
             Family::Continuous => "continuous",
             Family::Discontinuous => "discontinuous",
             Family::Keister => "keister",
+            Family::Ridge => "ridge",
         }
     }
 
@@ -78,6 +93,7 @@ impl Family {
             Family::Continuous => 2.0,
             Family::Discontinuous => 1.0,
             Family::Keister => 0.0,
+            Family::Ridge => 10.0,
         }
     }
 }
@@ -214,7 +230,11 @@ impl TestFunction {
         }
         let positive = matches!(
             family,
-            Family::ProductPeak | Family::CornerPeak | Family::Gaussian | Family::Continuous
+            Family::ProductPeak
+                | Family::CornerPeak
+                | Family::Gaussian
+                | Family::Continuous
+                | Family::Ridge
         );
         if positive && a.iter().any(|&x| x <= 0.0) {
             return Err(bad(
@@ -297,6 +317,21 @@ impl TestFunction {
                     .sum();
                 self.scale * r2.sqrt().cos()
             }
+            Family::Ridge => {
+                let norm: f64 = a.iter().map(|a| a / PI.sqrt()).product();
+                let sum: f64 = (0..RIDGE_PEAKS)
+                    .map(|j| {
+                        let t = ridge_offset(j);
+                        let r2: f64 = x
+                            .iter()
+                            .zip(a.iter().zip(u))
+                            .map(|(&x, (&a, &u))| (a * (x - u - t)).powi(2))
+                            .sum();
+                        (-r2).exp()
+                    })
+                    .sum();
+                norm * sum / RIDGE_PEAKS as f64
+            }
         }
     }
 
@@ -347,8 +382,22 @@ impl TestFunction {
                 })
                 .product(),
             Family::Keister => keister_exact(d),
+            Family::Ridge => {
+                (0..RIDGE_PEAKS)
+                    .map(|j| {
+                        let t = ridge_offset(j);
+                        per(&|a, u| 0.5 * (erf(a * (1.0 - u - t)) + erf(a * (u + t))))
+                    })
+                    .sum::<f64>()
+                    / RIDGE_PEAKS as f64
+            }
         })
     }
+}
+
+/// The offset of the ridge's Gaussian `j` from its centre along every axis.
+fn ridge_offset(j: usize) -> f64 {
+    0.5 * (j as f64 / (RIDGE_PEAKS - 1) as f64 - 0.5)
 }
 
 /// `(2π^{d/2}/Γ(d/2)) ∫₀^∞ cos(r) e^{−r²} r^{d−1} dr` by composite Gauss–Legendre on [0, 12]

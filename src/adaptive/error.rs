@@ -1,0 +1,115 @@
+//! Why an adaptive integration could not run.
+
+/// Why an adaptive integration could not run. Messages say what was wrong and what is expected,
+/// in the library's terms.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AdaptiveError {
+    /// A map or integrand of dimension 0.
+    #[error("the dimension must be at least 1")]
+    Dimension,
+    /// A map's dimension differs from the integrand's.
+    #[error(
+        "the map has {map} dimensions but the integrand {integrand}; use a map trained on this integrand"
+    )]
+    MapDimension {
+        /// The map's dimension.
+        map: usize,
+        /// The integrand's.
+        integrand: usize,
+    },
+    /// Increments per axis outside `1..=MAX_INCREMENTS`.
+    #[error("{0} increments per axis: a map needs between 1 and 1048576")]
+    Increments(usize),
+    /// A grid that is not finite and strictly increasing from 0 to 1.
+    #[error("the grid of axis {axis} must rise strictly from 0 to 1")]
+    BadGrid {
+        /// The axis.
+        axis: usize,
+    },
+    /// Samples for preconditioning of the wrong shape, or outside the unit cube.
+    #[error(
+        "{points} coordinates for {values} values in {dim} dimensions: preconditioning needs {dim} coordinates in [0, 1] per value"
+    )]
+    SampleLength {
+        /// Coordinates given.
+        points: usize,
+        /// Values given.
+        values: usize,
+        /// The map's dimension.
+        dim: usize,
+    },
+    /// Too few evaluations per iteration.
+    #[error("{evaluations} evaluations per iteration: at least {min} are needed")]
+    Evaluations {
+        /// Asked for.
+        evaluations: u64,
+        /// The least that works.
+        min: u64,
+    },
+    /// No iterations, or more than the most.
+    #[error("{0} iterations: at least 1 and at most 100000 are needed")]
+    Iterations(u32),
+    /// More warm-up iterations than the most.
+    #[error("{0} warm-up iterations: at most 100000")]
+    Warmup(u32),
+    /// A damping or fraction parameter outside its range.
+    #[error("{name} = {value}: {expected}")]
+    Parameter {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// The output to adapt to does not exist.
+    #[error("output {output} does not exist: the integrand has {outputs}")]
+    Output {
+        /// Asked for.
+        output: usize,
+        /// The integrand's outputs.
+        outputs: usize,
+    },
+    /// The stratification would not fit in memory.
+    #[error(
+        "{hypercubes} hypercubes need {bytes} bytes, above the 1 GiB limit; use fewer evaluations per iteration"
+    )]
+    Memory {
+        /// Hypercubes asked for.
+        hypercubes: u64,
+        /// Their bookkeeping.
+        bytes: u64,
+    },
+    /// The integrand returned a non-finite value at this point.
+    #[error(
+        "the integrand is {value} at x = {point:?}; it must be finite everywhere (or count non-finite values explicitly)"
+    )]
+    NonFinite {
+        /// Where.
+        point: Vec<f64>,
+        /// What.
+        value: f64,
+    },
+    /// A tolerance that is negative or not finite, or both zero.
+    #[error(
+        "tolerance abs = {abs}, rel = {rel}: both must be ≥ 0 and finite, rel < 1, and one > 0"
+    )]
+    Tolerance {
+        /// The absolute tolerance.
+        abs: f64,
+        /// The relative tolerance.
+        rel: f64,
+    },
+    /// A map file could not be read, or is not a valid map.
+    #[error("cannot read the map {}: {reason}", path.display())]
+    MapFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A map file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::OutputError),
+}

@@ -1,0 +1,60 @@
+//! What an adaptive integration reports for each output.
+
+use super::weighted_average::{IterationEstimate, WeightedAverage};
+use crate::estimate::Estimate;
+use serde::{Deserialize, Serialize};
+
+/// Below this Q the iterations are taken to disagree (see [`WeightedAverage`]).
+pub const MIN_Q: f64 = 0.05;
+
+/// One output's result: the combined estimate, every iteration's estimate (warm-up included,
+/// first), and the consistency of the kept ones.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveIntegral {
+    /// The combined estimate (normal interval): the weighted average of the kept iterations
+    /// for VEGAS, the sum over regions for MISER.
+    pub estimate: Estimate,
+    /// Every iteration's estimate, warm-up iterations first.
+    pub iterations: Vec<IterationEstimate>,
+    /// Warm-up iterations at the start of `iterations`, left out of the estimate.
+    pub warmup: u32,
+    /// `χ²/dof` of the kept iterations (NaN with fewer than 2).
+    pub chi2_dof: f64,
+    /// Its Q value (NaN with fewer than 2).
+    pub q: f64,
+}
+
+impl AdaptiveIntegral {
+    /// The result of the kept iterations `kept` (after `warmup` of `all`), from `count`
+    /// evaluations.
+    pub(crate) fn from_iterations(
+        all: Vec<IterationEstimate>,
+        warmup: u32,
+        kept: &WeightedAverage,
+        count: u64,
+    ) -> Self {
+        AdaptiveIntegral {
+            estimate: kept.estimate(count),
+            iterations: all,
+            warmup,
+            chi2_dof: kept.chi2_dof(),
+            q: kept.q(),
+        }
+    }
+
+    /// Whether the kept iterations disagree (`Q < 0.05`): the weighted average is then not
+    /// trustworthy.
+    pub fn inconsistent(&self) -> bool {
+        self.q < MIN_Q
+    }
+
+    /// A warning when the iterations disagree, saying what to do.
+    pub fn warning(&self) -> Option<String> {
+        self.inconsistent().then(|| {
+            format!(
+                "the iterations disagree (χ²/dof = {:.2}, Q = {:.2e}): the weighted average and its error are not trustworthy; discard more warm-up iterations or use more evaluations per iteration",
+                self.chi2_dof, self.q
+            )
+        })
+    }
+}

@@ -1,0 +1,547 @@
+//! VEGAS and VEGAS+: iterations of stratified importance sampling through an adapting
+//! [`VegasMap`] (Lepage 1978; Lepage 2021, "Adaptive multidimensional integration: VEGAS
+//! enhanced", J. Comput. Phys. 439; vegas 6).
+//!
+//! Each iteration draws `n_h` uniform points in every hypercube `h` of `y` space (see
+//! [`strata`](super::strata)), maps them through the map, and estimates
+//! `Î = Σ_h Ω mean_h(J f)` with `Var Î = Σ_h Ω² s_h²/n_h`. Between iterations the map adapts to
+//! `Σ (J f)²` per increment (damping `alpha`), and with `beta > 0` (VEGAS+) the next iteration's
+//! `n_h` follow `σ_h^β`. Iterations are independent estimates given the map they used, and are
+//! combined by their [`WeightedAverage`] after `warmup` iterations are discarded.
+//!
+//! **Reproducibility.** Point `i` of hypercube `h` in iteration `t` is a pure function of
+//! `(seed, t, h, i)`; hypercubes are grouped into tasks of about `TASK_EVALS` evaluations fixed
+//! by the allocation alone, and the tasks' sums and training data merge in task order — the
+//! result is bit-identical for any number of threads.
+//!
+//! **Robustness.** Non-finite values stop the run with [`AdaptiveError::NonFinite`] naming the
+//! point, or, under [`NonFinitePolicy::Count`], count as 0 and are reported — they never reach
+//! the map. An iteration whose values are all zero, or whose `(J f)²` overflow, leaves the map
+//! as it was (and says so in `warnings`), so that no iteration corrupts the grid (vegas#17).
+//! Vector integrands adapt to one output (`adapt_to`) and report all, with `O(k)` memory per
+//! task: no `k × k` covariance.
+
+use super::error::AdaptiveError;
+use super::map::{MAX_INCREMENTS, MapTraining, VegasMap};
+use super::result::AdaptiveIntegral;
+use super::strata::Strata;
+use super::weighted_average::{IterationEstimate, WeightedAverage};
+use crate::estimate::{BadSample, BoxDomain, NonFinitePolicy, PointEstimator, Stop, Weighted};
+use crate::hash::{splitmix, unit_f64};
+use crate::stream::StreamKey;
+use crate::warp::normal_quantile;
+use rayon::prelude::*;
+
+/// Evaluations per parallel task (whole hypercubes; a task may hold more).
+const TASK_EVALS: u64 = 4096;
+/// The most iterations of one run.
+pub const MAX_ITERATIONS: u32 = 100_000;
+/// The most evaluations per iteration: `2^40`.
+pub const MAX_EVALS: u64 = 1 << 40;
+
+/// A VEGAS or VEGAS+ integration (see the module docs). Defaults follow vegas 6: `alpha` 0.5,
+/// `beta` 0.75 (VEGAS+; `beta(0.0)` gives classic VEGAS), at most 1000 increments per axis;
+/// 5 warm-up iterations then 10 kept ones.
+///
+/// # Example
+/// ```
+/// use mcint::adaptive::Vegas;
+/// use mcint::estimate::FnIntegrand;
+///
+/// // A narrow 4-D Gaussian: ∫ Π (10/√π) e^{−100(xᵢ−½)²} dx ≈ 1.
+/// let peak = FnIntegrand::new(4, |x: &[f64]| {
+///     let r2: f64 = x.iter().map(|x| (x - 0.5).powi(2)).sum();
+///     (100.0 / std::f64::consts::PI).powi(2) * (-100.0 * r2).exp()
+/// });
+/// let r = Vegas::new(20_000).iterations(5).warmup(3).seed(1).run(&peak).unwrap();
+/// let e = r.outputs[0].estimate;
+/// assert!((e.mean - 1.0).abs() < 5.0 * e.std_error && e.std_error < 1e-2);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Vegas {
+    evals: u64,
+    iterations: u32,
+    warmup: u32,
+    alpha: f64,
+    beta: f64,
+    max_increments: usize,
+    seed: u64,
+    nonfinite: NonFinitePolicy,
+    adapt_to: usize,
+    map: Option<VegasMap>,
+    tolerance: Option<(f64, f64)>,
+    confidence: f64,
+}
+
+/// What a VEGAS run produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VegasResult {
+    /// Each output's result.
+    pub outputs: Vec<AdaptiveIntegral>,
+    /// The map after the last iteration: reusable with [`Vegas::map`], or as a
+    /// [`Proposal`](crate::estimate::Proposal) for any design.
+    pub map: VegasMap,
+    /// Every evaluation, warm-up included.
+    pub evaluations: u64,
+    /// The evaluations of the warm-up iterations.
+    pub warmup_evaluations: u64,
+    /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Count`]).
+    pub nonfinite: u64,
+    /// Strata per axis of `y` space.
+    pub strata: Vec<usize>,
+    /// With a tolerance: whether it was met.
+    pub stopped: Option<Stop>,
+    /// What makes the result doubtful (iterations that disagree, a map left unadapted).
+    pub warnings: Vec<String>,
+}
+
+/// One task's share of an iteration.
+struct TaskSums {
+    sum: Vec<f64>,
+    var: Vec<f64>,
+    sigf: Vec<f64>,
+    training: Option<MapTraining>,
+    nonfinite: u64,
+}
+
+impl Vegas {
+    /// `evals` evaluations per iteration, VEGAS+ with vegas's defaults.
+    pub fn new(evals: u64) -> Self {
+        Vegas {
+            evals,
+            iterations: 10,
+            warmup: 5,
+            alpha: 0.5,
+            beta: 0.75,
+            max_increments: 1000,
+            seed: 0,
+            nonfinite: NonFinitePolicy::Error,
+            adapt_to: 0,
+            map: None,
+            tolerance: None,
+            confidence: 0.99,
+        }
+    }
+
+    /// Sets the kept iterations (the most, with a tolerance).
+    #[must_use]
+    pub fn iterations(mut self, iterations: u32) -> Self {
+        self.iterations = iterations;
+        self
+    }
+
+    /// Sets the warm-up iterations: run and adapted to, left out of the estimate.
+    #[must_use]
+    pub fn warmup(mut self, warmup: u32) -> Self {
+        self.warmup = warmup;
+        self
+    }
+
+    /// Sets the map's damping `alpha ≥ 0` (0: the map does not adapt).
+    #[must_use]
+    pub fn alpha(mut self, alpha: f64) -> Self {
+        self.alpha = alpha;
+        self
+    }
+
+    /// Sets the stratification's damping `beta ∈ [0, 1]` (0: classic VEGAS, equal points per
+    /// hypercube).
+    #[must_use]
+    pub fn beta(mut self, beta: f64) -> Self {
+        self.beta = beta;
+        self
+    }
+
+    /// Sets the most increments per axis of the map (vegas's `maxinc_axis`).
+    #[must_use]
+    pub fn max_increments(mut self, increments: usize) -> Self {
+        self.max_increments = increments;
+        self
+    }
+
+    /// Sets the seed.
+    #[must_use]
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Sets the policy for NaN and infinite values.
+    #[must_use]
+    pub fn nonfinite(mut self, policy: NonFinitePolicy) -> Self {
+        self.nonfinite = policy;
+        self
+    }
+
+    /// Sets the output the map and the stratification adapt to (default 0).
+    #[must_use]
+    pub fn adapt_to(mut self, output: usize) -> Self {
+        self.adapt_to = output;
+        self
+    }
+
+    /// Starts from a trained map instead of the identity (its increments are re-cut to the
+    /// budget's count, its density kept).
+    #[must_use]
+    pub fn map(mut self, map: VegasMap) -> Self {
+        self.map = Some(map);
+        self
+    }
+
+    /// Stops after the first kept iteration (at least the second) at which every output's
+    /// interval at the confidence (default 0.99) is within `max(abs, rel·|Ī|)`; `iterations`
+    /// is then the most.
+    #[must_use]
+    pub fn tolerance(mut self, abs: f64, rel: f64) -> Self {
+        self.tolerance = Some((abs, rel));
+        self
+    }
+
+    /// Sets the confidence of the tolerance's intervals, in `(0, 1)`.
+    #[must_use]
+    pub fn confidence(mut self, confidence: f64) -> Self {
+        self.confidence = confidence;
+        self
+    }
+
+    /// The evaluations per iteration.
+    pub fn evals(&self) -> u64 {
+        self.evals
+    }
+
+    /// Checks every parameter against an integrand of `dim` dimensions and `outputs` outputs,
+    /// before any evaluation.
+    ///
+    /// # Errors
+    /// [`AdaptiveError`] for each parameter outside its range.
+    pub fn check(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
+        if dim == 0 {
+            return Err(AdaptiveError::Dimension);
+        }
+        if self.adapt_to >= outputs {
+            return Err(AdaptiveError::Output {
+                output: self.adapt_to,
+                outputs,
+            });
+        }
+        if !(4..=MAX_EVALS).contains(&self.evals) {
+            return Err(AdaptiveError::Evaluations {
+                evaluations: self.evals,
+                min: 4,
+            });
+        }
+        if !(1..=MAX_ITERATIONS).contains(&self.iterations) {
+            return Err(AdaptiveError::Iterations(self.iterations));
+        }
+        if self.warmup > MAX_ITERATIONS {
+            return Err(AdaptiveError::Warmup(self.warmup));
+        }
+        if !(self.alpha >= 0.0 && self.alpha.is_finite()) {
+            return Err(AdaptiveError::Parameter {
+                name: "alpha",
+                value: self.alpha,
+                expected: "the map's damping must be a finite number ≥ 0 (vegas uses 0.5)",
+            });
+        }
+        if !(0.0..=1.0).contains(&self.beta) {
+            return Err(AdaptiveError::Parameter {
+                name: "beta",
+                value: self.beta,
+                expected: "the stratification's damping must lie in [0, 1] (vegas uses 0.75)",
+            });
+        }
+        if !(1..=MAX_INCREMENTS).contains(&self.max_increments) {
+            return Err(AdaptiveError::Increments(self.max_increments));
+        }
+        if let Some(map) = &self.map
+            && map.dim() != dim
+        {
+            return Err(AdaptiveError::MapDimension {
+                map: map.dim(),
+                integrand: dim,
+            });
+        }
+        if let Some((abs, rel)) = self.tolerance {
+            let ok = abs >= 0.0
+                && abs.is_finite()
+                && (0.0..1.0).contains(&rel)
+                && (abs > 0.0 || rel > 0.0);
+            if !ok {
+                return Err(AdaptiveError::Tolerance { abs, rel });
+            }
+        }
+        if !(self.confidence > 0.0 && self.confidence < 1.0) {
+            return Err(AdaptiveError::Parameter {
+                name: "confidence",
+                value: self.confidence,
+                expected: "a confidence must lie in (0, 1)",
+            });
+        }
+        Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)?;
+        Ok(())
+    }
+
+    /// `∫ f` over a box by VEGAS in the box's unit-cube coordinates.
+    ///
+    /// # Errors
+    /// As for [`run`](Self::run).
+    pub fn integrate<F>(&self, f: F, domain: &BoxDomain) -> Result<VegasResult, AdaptiveError>
+    where
+        F: Fn(&[f64]) -> f64 + Sync,
+    {
+        self.run(&Weighted {
+            f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
+            outputs: 1,
+            proposal: domain,
+        })
+    }
+
+    /// Runs VEGAS on a point estimator of the unit cube.
+    ///
+    /// # Errors
+    /// [`AdaptiveError`]: a parameter outside its range (see [`check`](Self::check)), or a
+    /// non-finite value under [`NonFinitePolicy::Error`].
+    pub fn run(&self, est: &(impl PointEstimator + ?Sized)) -> Result<VegasResult, AdaptiveError> {
+        let (dim, k) = (est.dim(), est.outputs());
+        self.check(dim, k)?;
+        let strata = Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)?;
+        let mut map = match &self.map {
+            Some(m) => resized(m, &strata.increments)?,
+            None => VegasMap::uniform_axes(&strata.increments)?,
+        };
+        let h = strata.hypercubes as usize;
+        let mut sigf = vec![1.0; h];
+        let mut sum_sigf = h as f64;
+        let mut counts = vec![0u64; h];
+        let mut averages = vec![WeightedAverage::default(); k];
+        let mut all: Vec<Vec<IterationEstimate>> = vec![Vec::new(); k];
+        let (mut evaluations, mut warmup_evaluations, mut nonfinite) = (0, 0, 0);
+        let mut warnings = Vec::new();
+        let mut stopped = None;
+        let root = StreamKey::new(self.seed);
+        let total = self.warmup + self.iterations;
+        for t in 0..total {
+            let n = strata.allocate(&sigf, sum_sigf, &mut counts);
+            let tasks = task_ranges(&counts);
+            let key = root.child(u64::from(t));
+            let parts: Vec<Result<TaskSums, AdaptiveError>> = tasks
+                .par_iter()
+                .map(|&(a, b)| self.task(est, &map, &strata, &counts, key, a..b))
+                .collect();
+            let parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
+            // Merge in task order: the same bits for any number of threads.
+            let mut sum = vec![0.0; k];
+            let mut var = vec![0.0; k];
+            let mut training = (self.alpha > 0.0).then(|| MapTraining::new(&map));
+            let mut new_sigf = Vec::with_capacity(h);
+            for p in &parts {
+                for j in 0..k {
+                    sum[j] += p.sum[j];
+                    var[j] += p.var[j];
+                }
+                if let (Some(all), Some(part)) = (&mut training, &p.training) {
+                    all.merge(part);
+                }
+                new_sigf.extend_from_slice(&p.sigf);
+                nonfinite += p.nonfinite;
+            }
+            evaluations += n;
+            if t < self.warmup {
+                warmup_evaluations += n;
+            }
+            for j in 0..k {
+                let it = IterationEstimate {
+                    estimate: sum[j],
+                    std_error: var[j].sqrt(),
+                };
+                all[j].push(it);
+                if t >= self.warmup {
+                    averages[j].push(it);
+                }
+            }
+            if strata.redistributes() {
+                let s: f64 = new_sigf.iter().sum();
+                if s > 0.0 && s.is_finite() {
+                    sigf = new_sigf;
+                    sum_sigf = s;
+                } else {
+                    sigf.fill(1.0);
+                    sum_sigf = h as f64;
+                }
+            }
+            if let Some(training) = &training {
+                let frozen = map.adapt(training, self.alpha);
+                if !frozen.is_empty() && frozen.len() == dim && map.increments(0) > 1 {
+                    warnings.push(format!(
+                        "iteration {}: the adapted output was 0 (or overflowed) at every point, so the map was left as it was",
+                        t + 1
+                    ));
+                }
+            }
+            if t + 1 >= self.warmup + 2
+                && let Some((abs, rel)) = self.tolerance
+            {
+                let z = normal_quantile(0.5 + self.confidence / 2.0);
+                let met = averages
+                    .iter()
+                    .all(|a| z * a.std_error() <= abs.max(rel * a.mean().abs()));
+                if met {
+                    stopped = Some(Stop::ToleranceMet);
+                    break;
+                }
+            }
+        }
+        if self.tolerance.is_some() && stopped.is_none() {
+            stopped = Some(Stop::BudgetExhausted);
+        }
+        let kept = evaluations - warmup_evaluations;
+        let outputs: Vec<AdaptiveIntegral> = all
+            .into_iter()
+            .zip(&averages)
+            .map(|(its, avg)| AdaptiveIntegral::from_iterations(its, self.warmup, avg, kept))
+            .collect();
+        warnings.extend(outputs[self.adapt_to].warning());
+        if nonfinite > 0 {
+            warnings.push(format!(
+                "{nonfinite} non-finite values were counted as 0: the estimate leaves out whatever they stood for"
+            ));
+        }
+        Ok(VegasResult {
+            outputs,
+            map,
+            evaluations,
+            warmup_evaluations,
+            nonfinite,
+            strata: strata.per_axis.clone(),
+            stopped,
+            warnings,
+        })
+    }
+
+    /// The hypercubes `cubes` of one iteration: their contributions to the sums, their new
+    /// `σ_h^β`, and their training data.
+    fn task(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+        map: &VegasMap,
+        strata: &Strata,
+        counts: &[u64],
+        key: StreamKey,
+        cubes: std::ops::Range<usize>,
+    ) -> Result<TaskSums, AdaptiveError> {
+        let (dim, k) = (est.dim(), est.outputs());
+        let omega = 1.0 / strata.hypercubes as f64;
+        let mut y = vec![0.0; dim];
+        let mut x = vec![0.0; dim];
+        let mut cells = vec![0u32; dim];
+        let mut scratch = vec![0.0; est.scratch_len()];
+        let mut out = vec![0.0; k];
+        // Per output: a shift (the hypercube's first value) and the sums of the shifted values
+        // and their squares — the variance with no division per point.
+        let mut shift = vec![0.0; k];
+        let mut sum1 = vec![0.0; k];
+        let mut sum2 = vec![0.0; k];
+        let mut sums = TaskSums {
+            sum: vec![0.0; k],
+            var: vec![0.0; k],
+            sigf: Vec::with_capacity(cubes.len()),
+            training: (self.alpha > 0.0).then(|| MapTraining::new(map)),
+            nonfinite: 0,
+        };
+        let inv_strata: Vec<f64> = strata.per_axis.iter().map(|&s| 1.0 / s as f64).collect();
+        // The hypercube's corner in strata, stepped like an odometer (axis 0 fastest).
+        let mut corner = vec![0usize; dim];
+        strata.corner(cubes.start as u64, &mut corner);
+        let redistribute = strata.redistributes();
+        for h in cubes {
+            let cube_key = key.child(h as u64).get();
+            let n = counts[h];
+            for i in 0..n {
+                let base = i * dim as u64;
+                for (j, y) in y.iter_mut().enumerate() {
+                    let u = unit_f64(splitmix(cube_key, base + j as u64));
+                    *y = (corner[j] as f64 + u) * inv_strata[j];
+                }
+                let jac = map.map_cells(&y, &mut x, &mut cells);
+                if let Err(BadSample::NonFinite(value) | BadSample::ZeroPdf { f: value }) =
+                    est.eval(&x, &mut scratch, &mut out)
+                {
+                    if self.nonfinite == NonFinitePolicy::Error {
+                        return Err(AdaptiveError::NonFinite {
+                            point: x.clone(),
+                            value,
+                        });
+                    }
+                    sums.nonfinite += 1;
+                    out.fill(0.0);
+                }
+                for j in 0..k {
+                    let v = jac * out[j];
+                    if i == 0 {
+                        shift[j] = v;
+                    }
+                    let dv = v - shift[j];
+                    sum1[j] += dv;
+                    sum2[j] += dv * dv;
+                }
+                if let Some(t) = &mut sums.training {
+                    t.add_cells(&cells, (jac * out[self.adapt_to]).powi(2));
+                }
+            }
+            let n = n as f64;
+            for j in 0..k {
+                let mean = shift[j] + sum1[j] / n;
+                let s2 = ((sum2[j] - sum1[j] * sum1[j] / n) / (n - 1.0)).max(0.0);
+                if !(mean.is_finite() && s2.is_finite()) {
+                    return Err(AdaptiveError::NonFinite {
+                        point: x.clone(),
+                        value: if mean.is_finite() { s2 } else { mean },
+                    });
+                }
+                sums.sum[j] += omega * mean;
+                sums.var[j] += omega * omega * s2 / n;
+                if redistribute && j == self.adapt_to {
+                    sums.sigf
+                        .push((omega * omega * s2 / n).powf(self.beta / 2.0));
+                }
+                sum1[j] = 0.0;
+                sum2[j] = 0.0;
+            }
+            strata.step(&mut corner);
+        }
+        Ok(sums)
+    }
+}
+
+/// Groups hypercubes into consecutive ranges of at least `TASK_EVALS` evaluations (the last may
+/// hold fewer): fixed by the allocation, whatever the number of threads.
+fn task_ranges(counts: &[u64]) -> Vec<(usize, usize)> {
+    let mut ranges = Vec::new();
+    let (mut start, mut acc) = (0, 0);
+    for (h, &c) in counts.iter().enumerate() {
+        acc += c;
+        if acc >= TASK_EVALS {
+            ranges.push((start, h + 1));
+            (start, acc) = (h + 1, 0);
+        }
+    }
+    if start < counts.len() {
+        ranges.push((start, counts.len()));
+    }
+    ranges
+}
+
+/// `map` with `increments[d]` increments on axis `d`, each axis's density kept.
+fn resized(map: &VegasMap, increments: &[usize]) -> Result<VegasMap, AdaptiveError> {
+    let grid = (0..map.dim())
+        .map(|d| {
+            if map.increments(d) == increments[d] {
+                Ok(map.grid(d).to_vec())
+            } else {
+                let axis = VegasMap::from_grid(vec![map.grid(d).to_vec()])?;
+                Ok(axis.with_increments(increments[d])?.grid(0).to_vec())
+            }
+        })
+        .collect::<Result<Vec<_>, AdaptiveError>>()?;
+    VegasMap::from_grid(grid)
+}

@@ -238,6 +238,12 @@ fn nonfinite_values_get_the_documented_behaviour() {
     let r = Vegas::new(4000).warmup(1).iterations(2).run(&zero).unwrap();
     assert_eq!(r.outputs[0].estimate.mean, 0.0);
     assert!(r.warnings.iter().any(|w| w.contains("left as it was")));
+    // An error estimate of 0 says what it means rather than claiming an exact answer.
+    assert!(r.warnings.iter().any(|w| w.contains("constant integrand")));
+    let step = FnIntegrand::new(2, |x: &[f64]| f64::from(u8::from(x[0] < 0.5 && x[1] < 0.5)));
+    let m = Miser::new(100_000).run(&step).unwrap();
+    assert_eq!(m.outputs[0].estimate.std_error, 0.0);
+    assert!(m.warnings.iter().any(|w| w.contains("constant integrand")));
     let increments: Vec<usize> = (0..3).map(|d| r.map.increments(d)).collect();
     let uniform = VegasMap::uniform_axes(&increments).unwrap();
     assert_eq!(r.map, uniform);
@@ -385,4 +391,153 @@ fn vector_integrands_adapt_to_one_output_and_report_all() {
         assert_eq!(g0.len(), g1.len());
         assert!(g0.iter().zip(g1).all(|(a, b)| (a - b).abs() < 1e-9));
     }
+}
+
+#[test]
+fn the_command_line_runs_each_method_with_the_documented_keys() {
+    use common::{json, mcint, one_line_error, temp_dir};
+    let base = [
+        "integrate",
+        "--function",
+        "gaussian",
+        "--dim",
+        "4",
+        "--a",
+        "6",
+        "--json",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let run = |extra: &[&str]| {
+        let args = with(extra);
+        json(&args.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    for method in ["vegas", "vegas+"] {
+        let v = run(&[
+            "--method",
+            method,
+            "--evals",
+            "5000",
+            "--iterations",
+            "6",
+            "--warmup",
+            "2",
+        ]);
+        for key in [
+            "estimate",
+            "std_error",
+            "method",
+            "iterations",
+            "chi2_dof",
+            "q",
+            "evaluations",
+        ] {
+            assert!(v.get(key).is_some(), "{method}: no {key} in {v}");
+        }
+        assert_eq!(v["method"], method);
+        assert_eq!(v["iterations"].as_array().unwrap().len(), 8);
+        let (e, s, x) = (
+            v["estimate"].as_f64().unwrap(),
+            v["std_error"].as_f64().unwrap(),
+            v["exact"].as_f64().unwrap(),
+        );
+        assert!((e - x).abs() < 6.0 * s, "{method}: {e} ± {s} vs {x}");
+    }
+    let m = run(&["--method", "miser", "--evals", "20000"]);
+    assert_eq!(m["method"], "miser");
+    assert_eq!(m["evaluations"], 20000);
+    assert!(m["regions"].as_u64().unwrap() > 1);
+
+    // The same bits for any number of threads (timings aside).
+    let args = with(&["--method", "vegas+", "--evals", "8000", "--seed", "3"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let strip = |threads| {
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&mcint(&args, Some(threads)).stdout).unwrap();
+        v.as_object_mut().unwrap().remove("elapsed_s");
+        v
+    };
+    assert_eq!(strip("1"), strip("2"));
+
+    // A map written by one run is read by the next, which then starts adapted.
+    let dir = temp_dir("vegas-map");
+    let map = dir.join("map.json");
+    let map_s = map.to_str().unwrap();
+    run(&["--method", "vegas", "--evals", "5000", "--map-out", map_s]);
+    let read: VegasMap = serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
+    assert_eq!(read.dim(), 4);
+    let again = run(&[
+        "--method", "vegas", "--evals", "5000", "--warmup", "0", "--map-in", map_s,
+    ]);
+    let first = again["iterations"][0]["std_error"].as_f64().unwrap();
+    let cold = run(&["--method", "vegas", "--evals", "5000", "--warmup", "0"]);
+    assert!(first < cold["iterations"][0]["std_error"].as_f64().unwrap() / 3.0);
+
+    // Options that do not apply, bad values and bad files: one line naming the flag.
+    let cases: [(&[&str], &str); 9] = [
+        (&["--method", "vegas", "--beta", "0.5"], "--beta"),
+        (&["--method", "miser", "--iterations", "3"], "--iterations"),
+        (&["--method", "vegas", "--samples", "100"], "--samples"),
+        (&["--evals", "1000"], "--evals"),
+        (&["--method", "vegas+", "--alpha", "-1"], "--alpha"),
+        (&["--method", "vegas+", "--evals", "3"], "--evals"),
+        (
+            &["--method", "vegas+", "--map-out", "/no/such/dir/m.json"],
+            "--map-out",
+        ),
+        (
+            &["--method", "vegas+", "--map-in", "/no/such/map.json"],
+            "--map-in",
+        ),
+        (
+            &["--method", "vegas", "--map-in", map_s, "--dim", "3"],
+            "--map-in",
+        ),
+    ];
+    for (extra, flag) in cases {
+        let dim: &[&str] = if extra.contains(&"--dim") {
+            &[]
+        } else {
+            &["--dim", "4"]
+        };
+        let args = [&["integrate", "--function", "gaussian"], dim, extra].concat();
+        let e = one_line_error(&args);
+        assert!(e.contains(flag), "{extra:?}: {e}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn studies_set_adaptive_methods_beside_the_designs() {
+    use mcint::experiment::convergence::ConvergenceStudy;
+    use mcint::experiment::variance::{Method, variance_table};
+    let (f, exact) = function(Family::Gaussian, 3, &[6.0], &[0.5]);
+    let est = FnIntegrand::new(3, |x: &[f64]| f.eval(x));
+    let study = ConvergenceStudy::new(vec![SamplerKind::Uniform.design()], 1024, 8192, 8, 0)
+        .unwrap()
+        .with_methods(AdaptiveMethod::ALL.to_vec());
+    let curves = study.run(&est, exact, true, || {}).unwrap();
+    let names: Vec<&str> = curves.iter().map(|c| c.sampler.as_str()).collect();
+    assert_eq!(names, ["uniform", "vegas", "vegas+", "miser"]);
+    // VEGAS beats iid points on a peak at every N of the range.
+    for (v, u) in curves[1].rows.iter().zip(&curves[0].rows) {
+        assert!(v.samples <= u.samples && v.rmse < u.rmse, "{v:?} vs {u:?}");
+    }
+    let rows = variance_table(
+        &est,
+        exact,
+        &[SamplerKind::Uniform.design()],
+        4096,
+        16,
+        0,
+        &AdaptiveMethod::ALL,
+    )
+    .unwrap();
+    assert_eq!(
+        rows.last().unwrap().method,
+        Method::Adaptive(AdaptiveMethod::Miser)
+    );
+    let text = serde_json::to_string(&rows[3]).unwrap();
+    assert!(text.contains(r#""method":"vegas""#), "{text}");
 }

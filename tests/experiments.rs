@@ -97,7 +97,7 @@ fn bad_studies_are_errors() {
 fn variance_tables_rank_the_methods() {
     let (f, exact) = smooth();
     let designs = SamplerKind::ALL.map(SamplerKind::design);
-    let rows = variance_table(&f, exact, &designs, 4096, 32, 0).unwrap();
+    let rows = variance_table(&f, exact, &designs, 4096, 32, 0, &[]).unwrap();
     let get = |k: SamplerKind, m: Method| {
         rows.iter()
             .find(|r| r.sampler == k.name() && r.method == m)

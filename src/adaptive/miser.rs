@@ -37,11 +37,11 @@ use crate::stream::StreamKey;
 /// use mcint::adaptive::Miser;
 /// use mcint::estimate::FnIntegrand;
 ///
-/// // A step: 1 on the quarter x, y < ½. MISER puts its points along the edges.
-/// let step = FnIntegrand::new(2, |x: &[f64]| f64::from(u8::from(x[0] < 0.5 && x[1] < 0.5)));
+/// // A step: 1 on the box x < 0.3, y < 0.7 (area 0.21). MISER puts its points along the edges.
+/// let step = FnIntegrand::new(2, |x: &[f64]| f64::from(u8::from(x[0] < 0.3 && x[1] < 0.7)));
 /// let r = Miser::new(100_000).seed(3).run(&step).unwrap();
 /// let e = r.outputs[0].estimate;
-/// assert!((e.mean - 0.25).abs() < 5.0 * e.std_error);
+/// assert!((e.mean - 0.21).abs() < 5.0 * e.std_error);
 /// ```
 #[derive(Clone, Debug)]
 pub struct Miser {
@@ -276,6 +276,12 @@ impl Miser {
             })
             .collect();
         let mut warnings = Vec::new();
+        if leaves.var[self.adapt_to] == 0.0 {
+            warnings.push(format!(
+                "every one of the {} regions saw a constant integrand: the error estimate 0 only says that no sample saw variation",
+                leaves.regions
+            ));
+        }
         if leaves.nonfinite > 0 {
             warnings.push(format!(
                 "{} non-finite values were counted as 0: the estimate leaves out whatever they stood for",

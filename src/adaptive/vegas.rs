@@ -401,6 +401,16 @@ impl Vegas {
             .map(|(its, avg)| AdaptiveIntegral::from_iterations(its, self.warmup, avg, kept))
             .collect();
         warnings.extend(outputs[self.adapt_to].warning());
+        let main = &outputs[self.adapt_to];
+        if main.iterations[self.warmup as usize..]
+            .iter()
+            .all(|it| it.std_error == 0.0)
+        {
+            warnings.push(
+                "every hypercube saw a constant integrand in every kept iteration: the error estimate 0 only says that no sample saw variation"
+                    .to_owned(),
+            );
+        }
         if nonfinite > 0 {
             warnings.push(format!(
                 "{nonfinite} non-finite values were counted as 0: the estimate leaves out whatever they stood for"

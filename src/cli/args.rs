@@ -1,5 +1,6 @@
 //! The argument groups several commands share, each declared once and flattened where used.
 
+use mcint::adaptive::AdaptiveMethod;
 use mcint::estimate::Integrator;
 use mcint::experiment::functions::{Family, FunctionError, TestFunction};
 use mcint::sampler::{AnySampler, Builtin, Design, SamplerError, SamplerKind, Scramble};
@@ -81,6 +82,15 @@ impl<const SAMPLES: u64> EstimateArgs<SAMPLES> {
         }
         Ok(i)
     }
+}
+
+/// Adaptive methods as further rows of a study (`converge`, `variance`).
+#[derive(Debug, clap::Args)]
+pub struct MethodsArg {
+    /// Adaptive methods to set beside the samplers at equal evaluations, comma-separated:
+    /// vegas, vegas+, miser (VEGAS: 5 warm-up + 10 iterations of N/15; MISER: one pass of N).
+    #[arg(long, value_delimiter = ',', value_name = "M,…")]
+    pub methods: Vec<AdaptiveMethod>,
 }
 
 /// `--json`.

@@ -1,7 +1,7 @@
 //! `mcint converge`: RMSE against N per sampler, fitted slopes, and a log-log plot.
 
 use super::CliResult;
-use super::args::JsonArg;
+use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
@@ -40,6 +40,8 @@ pub struct Args {
     /// Also write the rows as CSV.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    #[command(flatten)]
+    methods: MethodsArg,
     #[command(flatten)]
     output: JsonArg,
 }
@@ -126,6 +128,7 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         args.replicates,
         args.seed,
     )
+    .map(|s| s.with_methods(args.methods.methods.clone()))
     .map_err(|e| {
         let flag = match e {
             ConvergenceError::Replicates(_) => "--replicates",
@@ -146,7 +149,8 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     .map_err(|e| match e.downcast_ref::<ConvergenceError>() {
         Some(
             ConvergenceError::TooFewSizes { .. }
-            | ConvergenceError::Integrate(IntegrateError::Sampler(_)),
+            | ConvergenceError::Integrate(IntegrateError::Sampler(_))
+            | ConvergenceError::Adaptive(_),
         ) => format!("--min-samples/--max-samples: {e}").into(),
         _ => e,
     })?;
@@ -177,7 +181,7 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
             .any(|r| r.samples != r.requested)
         {
             println!(
-                "\n(stratified: each N is the largest m^{dim} not above the N asked for; the fits and theory use the N shown)"
+                "\n(where samples differ from the N asked for: stratified uses the largest m^{dim} not above it, VEGAS whole iterations of N/15; the fits and theory use the N shown)"
             );
         }
         if !quiet {

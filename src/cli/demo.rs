@@ -4,7 +4,8 @@ use super::args::{EstimateArgs, JsonArg, SamplerArgs};
 use super::report::Report;
 use super::{CliResult, converge, variance};
 use glam::DVec3;
-use mcint::estimate::{BoxDomain, Integral, Integrator, Proposal};
+use mcint::adaptive::{AdaptiveMethod, Mapped, Vegas, VegasMap};
+use mcint::estimate::{BoxDomain, Estimate, FnIntegrand, Integral, Integrator, Proposal};
 use mcint::experiment::convergence::ConvergenceStudy;
 use mcint::experiment::edge::EdgeScene;
 use mcint::experiment::functions::{Family, TestFunction};
@@ -13,7 +14,7 @@ use mcint::experiment::peak::{gaussian_peak, gaussian_peak_exact, gaussian_peak_
 use mcint::experiment::problem::ProblemSpec;
 use mcint::experiment::scenes;
 use mcint::light::Light;
-use mcint::plot::{Panel, image_grid, point_set_plot};
+use mcint::plot::{MapPanel, Panel, image_grid, map_grid_plot, point_set_plot};
 use mcint::render::{Image, IrradianceStrategy, RenderOptions, render};
 use mcint::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
 use serde::Serialize;
@@ -144,7 +145,7 @@ fn variance(args: &Args) -> Written {
         p.name
     );
     let path = args.out.join("variance.csv");
-    let rows = variance::table(&p, 4096, 64, args.seed, Some(&path))?;
+    let rows = variance::table(&p, 4096, 64, args.seed, &AdaptiveMethod::ALL, Some(&path))?;
     variance::print_table(&rows, 4096);
     Ok(vec![path])
 }
@@ -427,7 +428,7 @@ fn pi_table(args: &Args) -> Written {
 /// One row of `peak.csv`.
 #[derive(Serialize)]
 struct PeakRow {
-    sampler: SamplerKind,
+    sampler: &'static str,
     method: &'static str,
     samples: u64,
     replicates: u32,
@@ -438,35 +439,31 @@ struct PeakRow {
     exact: f64,
 }
 
-/// The 8-D Gaussian peak, plain and importance-sampled: `peak.csv`.
+/// The 8-D Gaussian peak, plain, importance-sampled and adaptive at equal evaluations:
+/// `peak.csv`, and the trained maps: `vegas-map.png`.
 fn peak_table(args: &Args) -> Written {
     let dim = 8;
     let exact = gaussian_peak_exact(dim);
+    const N: u64 = 1 << 16;
+    const R: u32 = 8;
     println!(
-        "\n8-D Gaussian peak ∫ Π (10/√π) exp(−100 (xᵢ − ½)²) dx = erf(5)^8 = {exact:.12},\n2^16 points × 8 replicates (scipy's qmc_quad on this budget: 0.55 ± 0.09):\n"
+        "\n8-D Gaussian peak ∫ Π (10/√π) exp(−100 (xᵢ − ½)²) dx = erf(5)^8 = {exact:.12},\n{} evaluations each: 2^16 points × 8 replicates, or 5 + 10 VEGAS iterations of {} (scipy's qmc_quad on this budget: 0.55 ± 0.09):\n",
+        N * u64::from(R),
+        N * u64::from(R) / 15
     );
     println!(
         "{:<11} {:<22} {:>12} {:>11} {:>10} {:>7}",
         "sampler", "method", "estimate", "std error", "rel error", "covers"
     );
-    let cube = BoxDomain::unit(dim)?;
-    let proposal = gaussian_peak_proposal(dim, 1.2)?;
-    let methods: [(&str, &dyn Proposal); 2] =
-        [("plain", &cube), ("IS truncated normal", &proposal)];
     let mut rows = Vec::new();
-    for sampler in [SamplerKind::Uniform, SamplerKind::Sobol] {
-        for (method, p) in methods {
-            let r: Integral = Integrator::new(sampler, 1 << 16)
-                .replicates(8)
-                .seed(args.seed)
-                .integrate(gaussian_peak, p)?;
-            let e = r.estimate;
+    let mut row =
+        |sampler: &'static str, method: &'static str, e: Estimate, samples, replicates| {
             let (lo, hi) = e.interval(0.95);
             let covers = lo <= exact && exact <= hi;
             let rel_error = (e.mean / exact - 1.0).abs();
             println!(
                 "{:<11} {:<22} {:>12.8} {:>11.3e} {:>10.2e} {:>7}",
-                sampler.name(),
+                sampler,
                 method,
                 e.mean,
                 e.std_error,
@@ -476,17 +473,82 @@ fn peak_table(args: &Args) -> Written {
             rows.push(PeakRow {
                 sampler,
                 method,
-                samples: r.samples,
-                replicates: r.replicates,
+                samples,
+                replicates,
                 estimate: e.mean,
                 std_error: e.std_error,
                 rel_error,
                 covers,
                 exact,
             });
+        };
+    let cube = BoxDomain::unit(dim)?;
+    let proposal = gaussian_peak_proposal(dim, 1.2)?;
+    let methods: [(&'static str, &dyn Proposal); 2] =
+        [("plain", &cube), ("IS truncated normal", &proposal)];
+    for sampler in [SamplerKind::Uniform, SamplerKind::Sobol] {
+        for (method, p) in methods {
+            let r: Integral = Integrator::new(sampler, N)
+                .replicates(R)
+                .seed(args.seed)
+                .integrate(gaussian_peak, p)?;
+            row(sampler.name(), method, r.estimate, r.samples, r.replicates);
         }
     }
+    let peak = FnIntegrand::new(dim, gaussian_peak);
+    let evals = N * u64::from(R) / 15;
+    let mut trained = None;
+    for method in [AdaptiveMethod::Vegas, AdaptiveMethod::VegasPlus] {
+        let v = method.vegas(evals).expect("a VEGAS method");
+        let r = v.warmup(5).iterations(10).seed(args.seed).run(&peak)?;
+        // For VEGAS the row's samples are per iteration and its replicates the 15 iterations.
+        row("-", method.name(), r.outputs[0].estimate, evals, 15);
+        trained = Some(r.map);
+    }
+    let map = trained.expect("VEGAS+ ran");
+    let r = Integrator::new(SamplerKind::Sobol, N)
+        .replicates(R)
+        .seed(args.seed)
+        .run(&Mapped::new(&map, &peak)?)?
+        .remove(0);
+    row(
+        "sobol",
+        "vegas+ map (above)",
+        r.estimate,
+        r.samples,
+        r.replicates,
+    );
     let path = args.out.join("peak.csv");
     super::output::write_csv(&path, &rows)?;
+    let mut written = vec![path];
+    written.extend(map_pictures(args, &map)?);
+    Ok(written)
+}
+
+/// The trained VEGAS+ maps of the 8-D peak and of the 4-D ridge on their first two axes:
+/// `vegas-map.png`.
+fn map_pictures(args: &Args, peak_map: &VegasMap) -> Written {
+    let ridge = TestFunction::new(Family::Ridge, 4, &[], &[])?;
+    let ridge_map = Vegas::new(20_000)
+        .warmup(5)
+        .iterations(1)
+        .seed(args.seed)
+        .run(&FnIntegrand::new(4, |x: &[f64]| ridge.eval(x)))?
+        .map;
+    let panel = |title: &str, map: &VegasMap| MapPanel {
+        title: title.to_owned(),
+        x: ("x₁".to_owned(), map.grid(0).to_vec()),
+        y: ("x₂".to_owned(), map.grid(1).to_vec()),
+    };
+    let panels = [
+        panel("8-D Gaussian peak: VEGAS+ map, axes 1–2", peak_map),
+        panel("4-D diagonal ridge: VEGAS+ map, axes 1–2", &ridge_map),
+    ];
+    let path = args.out.join("vegas-map.png");
+    map_grid_plot(&path, &panels)?;
+    println!(
+        "\n(vegas-map.png: every {}th node of the trained maps; lines crowd where points go. The ridge's map can only\ncrowd a band on each axis: following the diagonal is the stratification's work.)",
+        peak_map.increments(0).div_ceil(60)
+    );
     Ok(vec![path])
 }

@@ -1,8 +1,9 @@
 //! `mcint variance`: the variance of every sampler and variance-reduction method at equal cost.
 
 use super::CliResult;
-use super::args::JsonArg;
+use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
+use mcint::adaptive::AdaptiveMethod;
 use mcint::experiment::problem::Problem;
 use mcint::experiment::variance::{VarianceError, VarianceRow, variance_table};
 use mcint::sampler::SamplerKind;
@@ -26,6 +27,8 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
     #[command(flatten)]
+    methods: MethodsArg,
+    #[command(flatten)]
     output: JsonArg,
 }
 
@@ -45,6 +48,7 @@ pub fn table(
     samples: u64,
     replicates: u32,
     seed: u64,
+    methods: &[AdaptiveMethod],
     csv: Option<&Path>,
 ) -> Result<Vec<VarianceRow>, Box<dyn std::error::Error>> {
     let rows = variance_table(
@@ -54,6 +58,7 @@ pub fn table(
         samples,
         replicates,
         seed,
+        methods,
     )?;
     if let Some(path) = csv {
         super::output::write_csv(path, &rows)?;
@@ -81,7 +86,7 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
     }
     for r in rows.iter().filter(|r| r.evaluations != requested) {
         println!(
-            "({} {}: {} evaluations, the largest valid design not above {requested}; its variance is at that count)",
+            "({} {}: {} evaluations, the largest valid design (or whole VEGAS iterations) not above {requested}; its variance is at that count)",
             r.sampler,
             r.method.name(),
             r.evaluations
@@ -99,11 +104,13 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         args.samples,
         args.replicates,
         args.seed,
+        &args.methods.methods,
         args.csv.as_deref(),
     )
     .map_err(|e| match e.downcast_ref::<VarianceError>() {
         Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
         Some(VarianceError::Evaluations(_)) => format!("--samples: {e}").into(),
+        Some(VarianceError::Adaptive(_)) => format!("--methods: {e}").into(),
         _ => e,
     })?;
     if args.output.json {

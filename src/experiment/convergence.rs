@@ -12,13 +12,20 @@
 //! integrands and `−1/2 − 1/(2d)` across a discontinuity; scrambled Sobol `−3/2` smooth; randomized
 //! Halton `−1` smooth; both QMC `−1/2 − 1/(2d)` across a discontinuity.
 //!
-//! Every (design, N, replicate) is its own task with its own seed, evaluated on one thread,
-//! so results do not depend on the number of threads.
+//! Adaptive methods ([`AdaptiveMethod`]: VEGAS, VEGAS+, MISER) join as further curves at equal
+//! evaluations, each run spending at most `N` ([`AdaptiveMethod::evaluations_used`]); theory
+//! gives them no single rate, so their curves carry none.
+//!
+//! Every (design, N, replicate) is its own task with its own seed, evaluated on one thread
+//! (an adaptive run shares its iterations' work among threads by its own fixed rule), so
+//! results do not depend on the number of threads.
 
+use crate::adaptive::{AdaptiveError, AdaptiveMethod};
 use crate::estimate::{
     IntegrateError, Integrator, NonFinitePolicy, PointEstimator, evaluate_design,
 };
 use crate::sampler::Design;
+use crate::stream::StreamKey;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -56,6 +63,9 @@ pub enum ConvergenceError {
     /// An integration failed (or a design of the study cannot be built).
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    /// An adaptive method failed or cannot run at one of the sizes.
+    #[error(transparent)]
+    Adaptive(#[from] AdaptiveError),
 }
 
 /// The most replicates per size of a study (and per method of a variance table): `2^16`.
@@ -120,7 +130,7 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
 /// One design's curve and fit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SamplerCurve {
-    /// The design's label.
+    /// The design's label, or the adaptive method's name.
     pub sampler: String,
     /// The fitted slope `b` of log RMSE against log N.
     pub slope: f64,
@@ -173,6 +183,7 @@ impl SamplerCurve {
 #[derive(Clone, Debug)]
 pub struct ConvergenceStudy {
     designs: Vec<Arc<dyn Design>>,
+    methods: Vec<AdaptiveMethod>,
     min_samples: u64,
     max_samples: u64,
     replicates: u32,
@@ -206,6 +217,7 @@ impl ConvergenceStudy {
         }
         Ok(ConvergenceStudy {
             designs,
+            methods: Vec::new(),
             min_samples,
             max_samples,
             replicates,
@@ -213,9 +225,21 @@ impl ConvergenceStudy {
         })
     }
 
+    /// Adds curves of adaptive methods beside the designs.
+    #[must_use]
+    pub fn with_methods(mut self, methods: Vec<AdaptiveMethod>) -> Self {
+        self.methods = methods;
+        self
+    }
+
     /// The designs.
     pub fn designs(&self) -> &[Arc<dyn Design>] {
         &self.designs
+    }
+
+    /// The adaptive methods.
+    pub fn methods(&self) -> &[AdaptiveMethod] {
+        &self.methods
     }
 
     /// The sizes of `design` in `dim` dimensions: `(requested, used)` for
@@ -223,11 +247,21 @@ impl ConvergenceStudy {
     /// build (a jittered grid's `m^d`; sizes that round to one already listed, or below 2, are
     /// left out).
     pub fn sizes(&self, design: &dyn Design, dim: usize) -> Vec<(u64, u64)> {
+        self.sizes_by(|n| design.size_at_most(n, dim), 2)
+    }
+
+    /// The sizes of an adaptive method: `(requested, evaluations used)` from the method's
+    /// smallest budget up.
+    pub fn method_sizes(&self, method: AdaptiveMethod) -> Vec<(u64, u64)> {
+        self.sizes_by(|n| method.evaluations_used(n), method.min_evaluations())
+    }
+
+    fn sizes_by(&self, used: impl Fn(u64) -> u64, least: u64) -> Vec<(u64, u64)> {
         let mut sizes: Vec<(u64, u64)> = Vec::new();
         let mut n = self.min_samples;
         while n <= self.max_samples {
-            let size = design.size_at_most(n, dim);
-            if sizes.last().map(|s| s.1) != Some(size) && size >= 2 {
+            let size = used(n);
+            if sizes.last().map(|s| s.1) != Some(size) && size >= least {
                 sizes.push((n, size));
             }
             n = match n.checked_mul(2) {
@@ -238,11 +272,26 @@ impl ConvergenceStudy {
         sizes
     }
 
-    /// The number of designs the study evaluates (for progress bars).
+    /// Every curve's label, theory rate and sizes: the designs, then the methods.
+    fn curves(&self, dim: usize, smooth: bool) -> Vec<Curve> {
+        let designs = self.designs.iter().map(|d| Curve {
+            label: d.label(),
+            theory: d.theory_slope(dim, smooth),
+            sizes: self.sizes(d.as_ref(), dim),
+        });
+        let methods = self.methods.iter().map(|&m| Curve {
+            label: m.name().to_owned(),
+            theory: None,
+            sizes: self.method_sizes(m),
+        });
+        designs.chain(methods).collect()
+    }
+
+    /// The number of runs the study makes (for progress bars).
     pub fn tasks(&self, dim: usize) -> u64 {
-        self.designs
+        self.curves(dim, true)
             .iter()
-            .map(|d| self.sizes(d.as_ref(), dim).len() as u64 * u64::from(self.replicates))
+            .map(|c| c.sizes.len() as u64 * u64::from(self.replicates))
             .sum()
     }
 
@@ -260,55 +309,77 @@ impl ConvergenceStudy {
         progress: impl Fn() + Sync,
     ) -> Result<Vec<SamplerCurve>, ConvergenceError> {
         let dim = est.dim();
-        // Every sampler needs two sizes for a slope, and every size must be buildable:
-        // checked before any work.
-        for design in &self.designs {
-            let sizes = self.sizes(design.as_ref(), dim);
-            if sizes.len() < 2 {
+        let curves = self.curves(dim, smooth);
+        // Every curve needs two sizes for a slope, and every size must be buildable: checked
+        // before any work.
+        for c in &curves {
+            if c.sizes.len() < 2 {
                 return Err(ConvergenceError::TooFewSizes {
-                    sampler: design.label(),
+                    sampler: c.label.clone(),
                     dim,
-                    sizes: sizes.len(),
+                    sizes: c.sizes.len(),
                 });
             }
-            for (_, n) in sizes {
+        }
+        for design in &self.designs {
+            for (_, n) in self.sizes(design.as_ref(), dim) {
                 Integrator::with_design(design.clone(), n)
                     .seed(self.seed)
                     .build_sampler(dim, 0)
                     .map_err(IntegrateError::from)?;
             }
         }
-        let tasks: Vec<(usize, u64, u32)> = self
-            .designs
+        for &m in &self.methods {
+            for (n, _) in self.method_sizes(m) {
+                m.check(dim, n)?;
+            }
+        }
+        let tasks: Vec<(usize, u64, u32)> = curves
             .iter()
             .enumerate()
-            .flat_map(|(s, d)| {
-                self.sizes(d.as_ref(), dim)
-                    .into_iter()
-                    .flat_map(move |(_, n)| (0..self.replicates).map(move |r| (s, n, r)))
+            .flat_map(|(c, curve)| {
+                curve.sizes.iter().flat_map(move |&(requested, n)| {
+                    (0..self.replicates)
+                        .map(move |r| (c, if c < self.designs.len() { n } else { requested }, r))
+                })
             })
             .collect();
-        let results: Vec<Result<(f64, f64), IntegrateError>> = tasks
+        let results: Vec<Result<(f64, f64), ConvergenceError>> = tasks
             .par_iter()
-            .map(|&(s, n, r)| {
-                let sampler = Integrator::with_design(self.designs[s].clone(), n)
-                    .seed(self.seed)
-                    .build_sampler(dim, r)?;
-                let (acc, _) = evaluate_design(est, &sampler, NonFinitePolicy::Error)?;
+            .map(|&(c, n, r)| {
+                let (mean, std_error) = match self.designs.get(c) {
+                    Some(design) => {
+                        let sampler = Integrator::with_design(design.clone(), n)
+                            .seed(self.seed)
+                            .build_sampler(dim, r)
+                            .map_err(IntegrateError::from)?;
+                        let (acc, _) = evaluate_design(est, &sampler, NonFinitePolicy::Error)?;
+                        let a = acc[0];
+                        (
+                            a.mean().unwrap_or(f64::NAN),
+                            a.std_error().unwrap_or(f64::NAN),
+                        )
+                    }
+                    None => {
+                        let m = c - self.designs.len();
+                        let seed = StreamKey::new(self.seed)
+                            .child(ADAPTIVE + m as u64)
+                            .replicate(r)
+                            .get();
+                        let e = self.methods[m].estimate(est, n, seed)?;
+                        (e.mean, e.std_error)
+                    }
+                };
                 progress();
-                let a = acc[0];
-                Ok((
-                    a.mean().unwrap_or(f64::NAN) - exact,
-                    a.std_error().unwrap_or(f64::NAN),
-                ))
+                Ok((mean - exact, std_error))
             })
             .collect();
         let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let mut curves = Vec::new();
+        let mut out = Vec::new();
         let mut k = 0;
-        for design in &self.designs {
+        for curve in curves {
             let mut rows = Vec::new();
-            for (requested, n) in self.sizes(design.as_ref(), dim) {
+            for (requested, n) in curve.sizes {
                 let reps = &results[k..k + self.replicates as usize];
                 k += self.replicates as usize;
                 let r = f64::from(self.replicates);
@@ -320,18 +391,29 @@ impl ConvergenceStudy {
                 });
             }
             let (slope, slope_std_error, intercept) = fit_log_log(&rows);
-            curves.push(SamplerCurve {
-                sampler: design.label(),
+            out.push(SamplerCurve {
+                sampler: curve.label,
                 slope,
                 slope_std_error,
                 intercept,
-                theory_slope: design.theory_slope(dim, smooth),
+                theory_slope: curve.theory,
                 rows,
             });
         }
-        Ok(curves)
+        Ok(out)
     }
 }
+
+/// One curve of a study before it runs.
+struct Curve {
+    label: String,
+    theory: Option<f64>,
+    /// `(requested, used)` per point.
+    sizes: Vec<(u64, u64)>,
+}
+
+/// Where the adaptive methods' streams start among the children of the study's seed.
+const ADAPTIVE: u64 = 1 << 20;
 
 /// Least squares of `ln rmse` on `ln samples` over rows with a positive RMSE:
 /// `(slope, its standard error, intercept)`.

@@ -6,12 +6,14 @@
 //!
 //! * each design (any [`Design`]; the crate's five samplers by default), plain;
 //! * iid + antithetic pairs (`N/2` pairs `u`, `1 − u`);
-//! * iid + a linear control variate `g(u) = mean(u)` (known integral ½), β fitted per replicate.
+//! * iid + a linear control variate `g(u) = mean(u)` (known integral ½), β fitted per replicate;
+//! * adaptive methods ([`AdaptiveMethod`]: VEGAS, VEGAS+, MISER) at the same budget, where asked.
 //!
 //! Replicates run in parallel, one task each, with independent seeds: results do not depend on
 //! the number of threads.
 
 use super::convergence::MAX_STUDY_REPLICATES;
+use crate::adaptive::{AdaptiveError, AdaptiveMethod};
 use crate::estimate::{
     Antithetic, BadSample, ControlVariate, IntegrateError, Integrator, MeanVar, NonFinitePolicy,
     PointEstimator, evaluate_design,
@@ -22,9 +24,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// A variance-reduction method.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+/// A variance-reduction method. In JSON and CSV, its [`name`](Method::name).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// The sampler's points as they are.
     Plain,
@@ -32,16 +33,40 @@ pub enum Method {
     Antithetic,
     /// The linear control variate `mean(u)`.
     ControlVariate,
+    /// An adaptive method at the same budget.
+    Adaptive(AdaptiveMethod),
 }
 
 impl Method {
+    /// Every method: plain, antithetic, control-variate, then the adaptive ones.
+    pub fn all() -> Vec<Method> {
+        let mut all = vec![Method::Plain, Method::Antithetic, Method::ControlVariate];
+        all.extend(AdaptiveMethod::ALL.map(Method::Adaptive));
+        all
+    }
+
     /// The name in tables.
     pub fn name(self) -> &'static str {
         match self {
             Method::Plain => "plain",
             Method::Antithetic => "antithetic",
             Method::ControlVariate => "control-variate",
+            Method::Adaptive(m) => m.name(),
         }
+    }
+}
+
+impl Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for Method {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        crate::name::parse("method", &name, &Method::all(), Method::name)
+            .map_err(serde::de::Error::custom)
     }
 }
 
@@ -80,6 +105,9 @@ pub enum VarianceError {
     /// A design cannot be built, or an evaluation failed.
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    /// An adaptive method cannot run at this budget, or failed.
+    #[error(transparent)]
+    Adaptive(#[from] AdaptiveError),
 }
 
 /// `(f, g, f + g)` with `g(u) = mean(u)`, for a control variate fitted from three variances.
@@ -109,8 +137,9 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
 
 /// The variance table of `est` (output 0, exact value `exact`) at `evaluations` evaluations
 /// per estimate with `replicates` replicates: each of `designs` plain, then iid uniform points
-/// with antithetic pairs and with the control variate. Reductions are relative to the first
-/// design (list iid uniform first, as [`SamplerKind::ALL`] does, for `Var(iid)/Var`).
+/// with antithetic pairs and with the control variate, then each of `adaptive` (its row's
+/// sampler is the method's name). Reductions are relative to the first design (list iid
+/// uniform first, as [`SamplerKind::ALL`] does, for `Var(iid)/Var`).
 ///
 /// # Errors
 /// [`VarianceError`]: a replicate count outside `2..=MAX_STUDY_REPLICATES`, fewer than 4
@@ -123,6 +152,7 @@ pub fn variance_table(
     evaluations: u64,
     replicates: u32,
     seed: u64,
+    adaptive: &[AdaptiveMethod],
 ) -> Result<Vec<VarianceRow>, VarianceError> {
     if !(2..=MAX_STUDY_REPLICATES).contains(&replicates) {
         return Err(VarianceError::Replicates(replicates));
@@ -138,10 +168,15 @@ pub fn variance_table(
         designs.iter().map(|d| (d.clone(), Method::Plain)).collect();
     methods.push((SamplerKind::Uniform.design(), Method::Antithetic));
     methods.push((SamplerKind::Uniform.design(), Method::ControlVariate));
+    for &m in adaptive {
+        m.check(dim, evaluations)?;
+        methods.push((SamplerKind::Uniform.design(), Method::Adaptive(m)));
+    }
     // The design size of each method: antithetic pairs cost two evaluations, and a design may
     // need a particular size (a jittered grid's m^d, the largest not above the budget).
     let points = |design: &dyn Design, method: Method| match method {
         Method::Antithetic => evaluations / 2,
+        Method::Adaptive(a) => a.evaluations_used(evaluations),
         _ => design.size_at_most(evaluations, dim),
     };
     let integrator = |m: usize| {
@@ -158,22 +193,30 @@ pub fn variance_table(
     let tasks: Vec<(usize, u32)> = (0..methods.len())
         .flat_map(|m| (0..replicates).map(move |r| (m, r)))
         .collect();
-    let estimates: Vec<Result<f64, IntegrateError>> = tasks
+    let estimates: Vec<Result<f64, VarianceError>> = tasks
         .par_iter()
         .map(|&(m, r)| {
             let method = methods[m].1;
-            let sampler = integrator(m).build_sampler(dim, r)?;
+            let sampler = || {
+                integrator(m)
+                    .build_sampler(dim, r)
+                    .map_err(IntegrateError::from)
+            };
             let policy = NonFinitePolicy::Error;
             Ok(match method {
-                Method::Plain => mean(&evaluate_design(est, &sampler, policy)?.0[0]),
+                Method::Plain => mean(&evaluate_design(est, &sampler()?, policy)?.0[0]),
                 Method::Antithetic => {
-                    mean(&evaluate_design(&Antithetic(est), &sampler, policy)?.0[0])
+                    mean(&evaluate_design(&Antithetic(est), &sampler()?, policy)?.0[0])
                 }
                 Method::ControlVariate => {
-                    let (acc, _) = evaluate_design(&LinearControl(est), &sampler, policy)?;
+                    let (acc, _) = evaluate_design(&LinearControl(est), &sampler()?, policy)?;
                     ControlVariate::from_units(&acc[0], &acc[1], &acc[2], 0.5)?
                         .estimate
                         .mean
+                }
+                Method::Adaptive(a) => {
+                    let seed = StreamKey::new(seed).child(m as u64).replicate(r).get();
+                    a.estimate(est, evaluations, seed)?.mean
                 }
             })
         })
@@ -186,7 +229,10 @@ pub fn variance_table(
             let acc: MeanVar = est.iter().copied().collect();
             let method = *method;
             VarianceRow {
-                sampler: design.label(),
+                sampler: match method {
+                    Method::Adaptive(a) => a.name().to_owned(),
+                    _ => design.label(),
+                },
                 method,
                 evaluations: points(design.as_ref(), method)
                     * if method == Method::Antithetic { 2 } else { 1 },

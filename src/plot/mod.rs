@@ -1,5 +1,5 @@
-//! Pictures: log-log convergence plots, point sets and labelled image grids, as PNG or SVG
-//! (chosen by the file extension), written atomically.
+//! Pictures: log-log convergence plots, point sets, adaptive-map grids and labelled image grids,
+//! as PNG or SVG (chosen by the file extension), written atomically.
 //!
 //! The plots take plain series — labels and numbers — so that any study can draw them. Text is
 //! drawn with the DejaVu Sans font shipped in `assets/` (Bitstream Vera license), so PNGs look
@@ -7,10 +7,12 @@
 
 mod grid;
 mod loglog;
+mod map_grid;
 mod points;
 
 pub use grid::{Panel, image_grid};
 pub use loglog::{LogLogSeries, log_log_plot};
+pub use map_grid::{MapPanel, map_grid_plot};
 pub use points::point_set_plot;
 
 use plotters::coord::Shift;

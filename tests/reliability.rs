@@ -585,7 +585,7 @@ fn studies_say_what_they_measured() {
     ];
     let text = stdout(&mcint(&args, None));
     assert!(
-        text.contains("the largest m^3 not above the N asked for"),
+        text.contains("stratified uses the largest m^3 not above it"),
         "{text}"
     );
     let v = json(&[&args[..], &["--json"]].concat());

@@ -33,7 +33,7 @@ use crate::warp::normal_quantile;
 use rayon::prelude::*;
 
 /// Evaluations per parallel task (whole hypercubes; a task may hold more).
-const TASK_EVALS: u64 = 4096;
+const TASK_EVALS: u64 = 8192;
 /// The most iterations of one run.
 pub const MAX_ITERATIONS: u32 = 100_000;
 /// The most evaluations per iteration: `2^40`.
@@ -463,14 +463,18 @@ impl Vegas {
         let mut corner = vec![0usize; dim];
         strata.corner(cubes.start as u64, &mut corner);
         let redistribute = strata.redistributes();
+        let mut low = vec![0.0; dim];
         for h in cubes {
             let cube_key = key.child(h as u64).get();
             let n = counts[h];
+            for ((low, &c), &inv) in low.iter_mut().zip(&corner).zip(&inv_strata) {
+                *low = c as f64 * inv;
+            }
             for i in 0..n {
                 let base = i * dim as u64;
                 for (j, y) in y.iter_mut().enumerate() {
                     let u = unit_f64(splitmix(cube_key, base + j as u64));
-                    *y = (corner[j] as f64 + u) * inv_strata[j];
+                    *y = low[j] + u * inv_strata[j];
                 }
                 let jac = map.map_cells(&y, &mut x, &mut cells);
                 if let Err(BadSample::NonFinite(value) | BadSample::ZeroPdf { f: value }) =

@@ -4,8 +4,9 @@
 //! runs to see what their machine does.
 
 use super::CliResult;
+use mcint::adaptive::{Miser, Vegas};
 use mcint::discrepancy::{DiscrepancyKind, discrepancy};
-use mcint::estimate::{BoxDomain, Integrator};
+use mcint::estimate::{BoxDomain, FnIntegrand, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::pi::count_inside;
 use mcint::experiment::scenes;
@@ -171,6 +172,38 @@ fn tolerance_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResu
     Ok(())
 }
 
+/// VEGAS+ and MISER on the 8-D Gaussian peak `Π (10/√π) e^{−100(xᵢ−½)²}`: 2 warm-up + 3
+/// iterations of 10⁵ evaluations, and one MISER pass of 10⁶: ns per evaluation, on one and on
+/// all threads.
+fn adaptive_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
+    let genz = TestFunction::new(Family::Gaussian, 8, &[10.0], &[0.5])?;
+    let peak = FnIntegrand::new(8, |x: &[f64]| genz.eval(x));
+    let vegas = Vegas::new(100_000).warmup(2).iterations(3).seed(1);
+    let miser = Miser::new(1_000_000).seed(1);
+    for &(threads, ref pool) in pools {
+        let mut evaluations = 0;
+        let secs = pool.install(|| {
+            best_of(|| {
+                evaluations = vegas.run(&peak).map_or(1, |r| r.evaluations);
+            })
+        });
+        rows.push(row(
+            "vegas+-peak",
+            "-",
+            8,
+            threads,
+            secs * 1e9 / evaluations as f64,
+        ));
+        let secs = pool.install(|| {
+            best_of(|| {
+                black_box(miser.run(&peak).ok());
+            })
+        });
+        rows.push(row("miser-peak", "-", 8, threads, secs * 1e9 / 1e6));
+    }
+    Ok(())
+}
+
 /// The Cornell box at 64 × 64, 16 spp, 7 bounces: ns per ray on 1 and all threads (rays per
 /// second is 1e9 / ns_per_unit).
 fn render_rows(rows: &mut Vec<Row>, pools: &[(usize, ThreadPool)]) -> CliResult {
@@ -244,6 +277,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     discrepancy_rows(&mut rows, &pools)?;
     integrate_rows(&mut rows, &pools)?;
     tolerance_rows(&mut rows, &pools)?;
+    adaptive_rows(&mut rows, &pools)?;
     render_rows(&mut rows, &pools)?;
     if dots {
         eprintln!();
@@ -262,7 +296,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
             );
         }
         println!(
-            "(points: ns per point per dimension; pi: ns per sample; integrate and hand-loop: ns per evaluation; render: ns per ray; discrepancy: ms per call; tolerance: ms per run of keister, d = 3)"
+            "(points: ns per point per dimension; pi: ns per sample; integrate, hand-loop, vegas+ and miser: ns per evaluation; render: ns per ray; discrepancy: ms per call; tolerance: ms per run of keister, d = 3)"
         );
     }
     Ok(())

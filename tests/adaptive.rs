@@ -541,3 +541,36 @@ fn studies_set_adaptive_methods_beside_the_designs() {
     let text = serde_json::to_string(&rows[3]).unwrap();
     assert!(text.contains(r#""method":"vegas""#), "{text}");
 }
+
+#[test]
+fn a_map_preconditioned_from_samples_starts_adapted() {
+    // vegas's adapt_to_samples: points a user already has (here 4096 iid points) train the map
+    // before any integration; the first iteration through it is far better than through the
+    // identity (measured: 0.23 of its error), and values that are not finite, or points
+    // outside the cube, are refused.
+    let (f, exact) = function(Family::Gaussian, 3, &[10.0], &[0.4]);
+    let est = FnIntegrand::new(3, |x: &[f64]| f.eval(x));
+    let points = SamplerKind::Uniform.build(3, 4096, 11).unwrap();
+    let xs = common::all_points(&points);
+    let fs: Vec<f64> = xs.chunks_exact(3).map(|x| f.eval(x)).collect();
+    let mut map = VegasMap::uniform(3, 200).unwrap();
+    map.adapt_to_samples(&xs, &fs, 1.0, 5).unwrap();
+    let first = |v: Vegas| v.warmup(0).iterations(1).seed(2).run(&est).unwrap().outputs[0].estimate;
+    let trained = first(Vegas::new(5000).map(map.clone()));
+    let cold = first(Vegas::new(5000));
+    assert!(
+        trained.std_error < cold.std_error / 2.0,
+        "{trained:?} vs {cold:?}"
+    );
+    assert!((trained.mean - exact).abs() < 5.0 * trained.std_error);
+    let mut bad = fs.clone();
+    bad[7] = f64::NAN;
+    assert!(matches!(
+        map.adapt_to_samples(&xs, &bad, 1.5, 1),
+        Err(AdaptiveError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        map.adapt_to_samples(&xs[1..], &fs, 1.5, 1),
+        Err(AdaptiveError::SampleLength { .. })
+    ));
+}

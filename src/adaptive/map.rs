@@ -60,9 +60,9 @@ pub const MAX_INCREMENTS: usize = 1 << 20;
 pub struct VegasMap {
     /// Per axis, its `N + 1` nodes from 0 to 1.
     grid: Vec<Vec<f64>>,
-    /// The nodes of every axis end to end, for the hot path.
-    flat: Vec<f64>,
-    /// Per axis: where its nodes start in `flat`, `N` and `N − 1`.
+    /// Every increment of every axis, end to end, as (lower node, width): the hot path's table.
+    flat: Vec<[f64; 2]>,
+    /// Per axis: where its increments start in `flat`, `N` and `N − 1`.
     axes: Vec<Axis>,
 }
 
@@ -105,7 +105,7 @@ impl VegasMap {
                 n: (nodes.len() - 1) as f64,
                 last: (nodes.len() - 2) as i32,
             });
-            flat.extend_from_slice(nodes);
+            flat.extend(nodes.windows(2).map(|w| [w[0], w[1] - w[0]]));
         }
         VegasMap { grid, flat, axes }
     }
@@ -203,12 +203,15 @@ impl VegasMap {
     /// for [`MapTraining::add_cells`].
     #[inline]
     pub fn map_cells(&self, y: &[f64], x: &mut [f64], cells: &mut [u32]) -> f64 {
+        // Slices of one length, indexed: no bounds checks in the loop.
+        let d = self.axes.len();
+        let (axes, y, x, cells) = (&self.axes[..d], &y[..d], &mut x[..d], &mut cells[..d]);
         let mut jac = 1.0;
-        for (((axis, &y), x), cell) in self.axes.iter().zip(y).zip(x.iter_mut()).zip(cells) {
-            let (i, lo, width) = self.locate(axis, y);
-            *x = lo + width * (y * axis.n - i as f64);
-            jac *= width * axis.n;
-            *cell = i as u32;
+        for k in 0..d {
+            let (i, lo, width) = self.locate(&axes[k], y[k]);
+            x[k] = lo + width * (y[k] * axes[k].n - i as f64);
+            jac *= width * axes[k].n;
+            cells[k] = i as u32;
         }
         jac
     }
@@ -217,10 +220,9 @@ impl VegasMap {
     #[inline(always)]
     fn locate(&self, axis: &Axis, y: f64) -> (i32, f64, f64) {
         // A signed conversion is one instruction; the clamp catches y = 1 and rounding.
-        let i = ((y * axis.n) as i32).clamp(0, axis.last);
-        let k = axis.start + i as usize;
-        let lo = self.flat[k];
-        (i, lo, self.flat[k + 1] - lo)
+        let i = ((y * axis.n) as i32).max(0).min(axis.last);
+        let [lo, width] = self.flat[axis.start + i as usize];
+        (i, lo, width)
     }
 
     /// Adapts the grid to `training` with damping `alpha` (see the module docs). An axis whose
@@ -458,7 +460,8 @@ impl MapTraining {
     /// Adds `value` for a point whose increments [`VegasMap::map_cells`] wrote into `cells`.
     #[inline]
     pub fn add_cells(&mut self, cells: &[u32], value: f64) {
-        for (&offset, &i) in self.offsets.iter().zip(cells) {
+        let d = cells.len();
+        for (&offset, &i) in self.offsets[..d].iter().zip(cells) {
             let k = offset + i as usize;
             self.sums[k] += value;
             self.counts[k] += 1;

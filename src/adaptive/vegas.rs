@@ -472,11 +472,12 @@ impl Vegas {
             }
             for i in 0..n {
                 let base = i * dim as u64;
-                for (j, y) in y.iter_mut().enumerate() {
+                let (y, low, inv) = (&mut y[..dim], &low[..dim], &inv_strata[..dim]);
+                for j in 0..dim {
                     let u = unit_f64(splitmix(cube_key, base + j as u64));
-                    *y = low[j] + u * inv_strata[j];
+                    y[j] = low[j] + u * inv[j];
                 }
-                let jac = map.map_cells(&y, &mut x, &mut cells);
+                let jac = map.map_cells(y, &mut x, &mut cells);
                 if let Err(BadSample::NonFinite(value) | BadSample::ZeroPdf { f: value }) =
                     est.eval(&x, &mut scratch, &mut out)
                 {

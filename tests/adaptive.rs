@@ -574,3 +574,46 @@ fn a_map_preconditioned_from_samples_starts_adapted() {
         Err(AdaptiveError::SampleLength { .. })
     ));
 }
+
+#[test]
+fn a_quarter_million_outputs_fit_in_linear_memory() {
+    // vegas#40 ran out of memory at 250k outputs (a k × k covariance). Here each task keeps
+    // O(k) sums: 250000 outputs, adapted to output 0, each estimate the first one's multiple.
+    struct Many;
+    impl mcint::estimate::PointEstimator for Many {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn outputs(&self) -> usize {
+            250_000
+        }
+        fn scratch_len(&self) -> usize {
+            2
+        }
+        fn eval(
+            &self,
+            u: &[f64],
+            _: &mut [f64],
+            out: &mut [f64],
+        ) -> Result<(), mcint::estimate::BadSample> {
+            let v = (-20.0 * ((u[0] - 0.5).powi(2) + (u[1] - 0.5).powi(2))).exp();
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = v * (1.0 + j as f64 * 1e-6);
+            }
+            Ok(())
+        }
+    }
+    let r = Vegas::new(400)
+        .warmup(1)
+        .iterations(2)
+        .seed(1)
+        .run(&Many)
+        .unwrap();
+    assert_eq!(r.outputs.len(), 250_000);
+    let first = r.outputs[0].estimate.mean;
+    let last = r.outputs[249_999].estimate.mean;
+    assert!(
+        (last / first - (1.0 + 249_999e-6)).abs() < 1e-9,
+        "{first} {last}"
+    );
+}

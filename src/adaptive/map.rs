@@ -29,6 +29,7 @@
 
 use super::error::AdaptiveError;
 use crate::estimate::Proposal;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -235,22 +236,27 @@ impl VegasMap {
         if alpha == 0.0 {
             return unchanged;
         }
-        let mut weights = Vec::new();
-        for d in 0..self.dim() {
-            let n = self.increments(d);
-            let (sums, counts) = training.axis(d);
-            weights.clear();
-            weights.extend(sums.iter().zip(counts).map(
-                |(&s, &c)| {
-                    if c > 0 { s / c as f64 } else { 0.0 }
-                },
-            ));
-            if n < 2 || !smooth_and_damp(&mut weights, alpha) {
-                unchanged.push(d);
-                continue;
-            }
-            self.grid[d] = regrid(&self.grid[d], &weights, n);
-        }
+        // Axes adapt independently: in parallel, each with its own arithmetic, the same bits.
+        let kept: Vec<bool> = self
+            .grid
+            .par_iter_mut()
+            .enumerate()
+            .map(|(d, nodes)| {
+                let n = nodes.len() - 1;
+                let (sums, counts) = training.axis(d);
+                let mut weights: Vec<f64> = sums
+                    .iter()
+                    .zip(counts)
+                    .map(|(&s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+                    .collect();
+                if n < 2 || !smooth_and_damp(&mut weights, alpha) {
+                    return false;
+                }
+                *nodes = regrid(nodes, &weights, n);
+                true
+            })
+            .collect();
+        unchanged.extend((0..kept.len()).filter(|&d| !kept[d]));
         self.rebuild();
         unchanged
     }
@@ -466,6 +472,30 @@ impl MapTraining {
             self.sums[k] += value;
             self.counts[k] += 1;
         }
+    }
+
+    /// The sum of `parts` (of one map), element by element in the order given, in parallel
+    /// over the elements: the same bits as merging them one after another.
+    pub fn merged(parts: &[&MapTraining]) -> Option<MapTraining> {
+        let (first, rest) = parts.split_first()?;
+        let mut all = (*first).clone();
+        const SPAN: usize = 1024;
+        all.sums
+            .par_chunks_mut(SPAN)
+            .zip(all.counts.par_chunks_mut(SPAN))
+            .enumerate()
+            .for_each(|(c, (sums, counts))| {
+                let at = c * SPAN;
+                for p in rest {
+                    for (a, b) in sums.iter_mut().zip(&p.sums[at..]) {
+                        *a += b;
+                    }
+                    for (a, b) in counts.iter_mut().zip(&p.counts[at..]) {
+                        *a += b;
+                    }
+                }
+            });
+        Some(all)
     }
 
     /// Adds what `other` accumulated.

@@ -332,15 +332,14 @@ impl Vegas {
             // Merge in task order: the same bits for any number of threads.
             let mut sum = vec![0.0; k];
             let mut var = vec![0.0; k];
-            let mut training = (self.alpha > 0.0).then(|| MapTraining::new(&map));
+            let trainings: Vec<&MapTraining> =
+                parts.iter().filter_map(|p| p.training.as_ref()).collect();
+            let training = MapTraining::merged(&trainings);
             let mut new_sigf = Vec::with_capacity(h);
             for p in &parts {
                 for j in 0..k {
                     sum[j] += p.sum[j];
                     var[j] += p.var[j];
-                }
-                if let (Some(all), Some(part)) = (&mut training, &p.training) {
-                    all.merge(part);
                 }
                 new_sigf.extend_from_slice(&p.sigf);
                 nonfinite += p.nonfinite;

@@ -83,7 +83,7 @@ fn vegas_approaches_zero_variance_on_a_separable_integrand() {
 fn vegas_plus_beats_vegas_on_the_diagonal_ridge() {
     // vegas's ridge (Lepage 2021): Gaussians along the diagonal defeat a separable map; adaptive
     // stratification follows them. At equal evaluations the VEGAS+ error is well below the
-    // VEGAS error (measured ratio 0.53; its spread over seeds is ±2%, so 0.75 does not fail by
+    // VEGAS error (measured ratio 0.51; its spread over seeds is ±2%, so 0.75 does not fail by
     // chance), and both estimates agree with the exact value (5σ: false failure < 1e-6).
     let (f, exact) = function(Family::Ridge, 4, &[], &[]);
     let est = FnIntegrand::new(4, |x: &[f64]| f.eval(x));

@@ -1,5 +1,6 @@
-//! VEGAS+ on the 8-D Gaussian peak `Π (10/√π) e^{−100(xᵢ−½)²}` (integral 1 to 1e-21), the
-//! vegas tutorial's hard case, then the trained map reused with scrambled Sobol replicates.
+//! VEGAS and VEGAS+ on the 8-D Gaussian peak `Π (10/√π) e^{−100(xᵢ−½)²}` (integral
+//! erf(5)^8 = 1 − 1.2·10⁻¹¹), the hard case of the vegas comparison, then each trained map
+//! reused as the proposal of scrambled Sobol replicates.
 //!
 //! ```text
 //! cargo run --release --example vegas_peak

@@ -427,7 +427,7 @@ fn next_up(x: f64) -> f64 {
 }
 
 /// What one pass of training accumulated: per axis per increment, `Σ (J f)²` and the count of
-/// points. Separate passes (threads, ranks) merge in a fixed order.
+/// points. Separate passes (threads, ranks) merge in a fixed order ([`MapTraining::merged`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapTraining {
     /// Where each axis starts in `sums`/`counts`.
@@ -496,16 +496,6 @@ impl MapTraining {
                 }
             });
         Some(all)
-    }
-
-    /// Adds what `other` accumulated.
-    pub fn merge(&mut self, other: &MapTraining) {
-        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
-            *a += b;
-        }
-        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
-            *a += b;
-        }
     }
 
     /// Clears the accumulators, keeping their storage.

@@ -14,6 +14,8 @@ use std::str::FromStr;
 pub const WARMUP: u32 = 5;
 /// See [`WARMUP`].
 pub const KEPT: u32 = 10;
+/// Every iteration of a VEGAS run at a budget.
+const ITERATIONS: u64 = (WARMUP + KEPT) as u64;
 
 /// An adaptive method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -55,7 +57,7 @@ impl AdaptiveMethod {
     /// The fewest evaluations of a run at a budget: VEGAS needs 4 per iteration.
     pub fn min_evaluations(self) -> u64 {
         match self {
-            AdaptiveMethod::Vegas | AdaptiveMethod::VegasPlus => 4 * u64::from(WARMUP + KEPT),
+            AdaptiveMethod::Vegas | AdaptiveMethod::VegasPlus => 4 * ITERATIONS,
             AdaptiveMethod::Miser => 2,
         }
     }
@@ -65,7 +67,7 @@ impl AdaptiveMethod {
     pub fn evaluations_used(self, evaluations: u64) -> u64 {
         match self {
             AdaptiveMethod::Miser => evaluations,
-            _ => evaluations / u64::from(WARMUP + KEPT) * u64::from(WARMUP + KEPT),
+            _ => evaluations / ITERATIONS * ITERATIONS,
         }
     }
 
@@ -79,7 +81,7 @@ impl AdaptiveMethod {
         if evaluations < min {
             return Err(AdaptiveError::Evaluations { evaluations, min });
         }
-        match self.vegas(evaluations / u64::from(WARMUP + KEPT)) {
+        match self.vegas(evaluations / ITERATIONS) {
             Some(v) => v.check(dim, 1),
             None => Miser::new(evaluations).check(dim, 1),
         }
@@ -97,7 +99,7 @@ impl AdaptiveMethod {
         seed: u64,
     ) -> Result<Estimate, AdaptiveError> {
         self.check(est.dim(), evaluations)?;
-        Ok(match self.vegas(evaluations / u64::from(WARMUP + KEPT)) {
+        Ok(match self.vegas(evaluations / ITERATIONS) {
             Some(v) => {
                 v.warmup(WARMUP)
                     .iterations(KEPT)

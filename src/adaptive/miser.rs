@@ -24,9 +24,10 @@
 //! is bit-identical for any number of threads.
 
 use super::error::AdaptiveError;
+use super::evaluation::{check_shape, evaluate, nonfinite_warning};
 use super::result::AdaptiveIntegral;
-use super::weighted_average::{IterationEstimate, WeightedAverage};
-use crate::estimate::{BadSample, MeanVar, NonFinitePolicy, PointEstimator};
+use super::weighted_average::IterationEstimate;
+use crate::estimate::{MeanVar, NonFinitePolicy, PointEstimator};
 use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
 
@@ -194,15 +195,7 @@ impl Miser {
     /// # Errors
     /// [`AdaptiveError`] for each parameter outside its range.
     pub fn check(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
-        if dim == 0 {
-            return Err(AdaptiveError::Dimension);
-        }
-        if self.adapt_to >= outputs {
-            return Err(AdaptiveError::Output {
-                output: self.adapt_to,
-                outputs,
-            });
-        }
+        check_shape(dim, outputs, self.adapt_to)?;
         let (min, _) = self.calls(dim);
         if min < 2 {
             return Err(AdaptiveError::Evaluations {
@@ -268,11 +261,7 @@ impl Miser {
                     estimate: leaves.sum[j],
                     std_error: leaves.var[j].sqrt(),
                 };
-                let mut avg = WeightedAverage::default();
-                avg.push(it);
-                let mut r = AdaptiveIntegral::from_iterations(vec![it], 0, &avg, leaf_evals);
-                r.estimate.std_error = it.std_error;
-                r
+                AdaptiveIntegral::single(it, leaf_evals)
             })
             .collect();
         let mut warnings = Vec::new();
@@ -282,12 +271,7 @@ impl Miser {
                 leaves.regions
             ));
         }
-        if leaves.nonfinite > 0 {
-            warnings.push(format!(
-                "{} non-finite values were counted as 0: the estimate leaves out whatever they stood for",
-                leaves.nonfinite
-            ));
-        }
+        warnings.extend(nonfinite_warning(leaves.nonfinite));
         Ok(MiserResult {
             outputs,
             evaluations: self.evals,
@@ -440,19 +424,7 @@ impl Miser {
                 let u = unit_f64(splitmix(key, i * dim as u64 + j as u64));
                 *x = region.lo[j] + u * (region.hi[j] - region.lo[j]);
             }
-            match est.eval(&x, &mut scratch, &mut out) {
-                Ok(()) => {}
-                Err(BadSample::NonFinite(value) | BadSample::ZeroPdf { f: value }) => {
-                    if self.nonfinite == NonFinitePolicy::Error {
-                        return Err(AdaptiveError::NonFinite {
-                            point: x.clone(),
-                            value,
-                        });
-                    }
-                    *nonfinite += 1;
-                    out.fill(0.0);
-                }
-            }
+            evaluate(est, &x, &mut scratch, &mut out, self.nonfinite, nonfinite)?;
             visit(&x, &out);
         }
         Ok(())

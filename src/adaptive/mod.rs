@@ -14,6 +14,7 @@
 //! of threads.
 
 mod error;
+mod evaluation;
 mod map;
 mod mapped;
 mod method;

@@ -42,6 +42,22 @@ impl AdaptiveIntegral {
         }
     }
 
+    /// The result of one pass (MISER): its estimate with a normal interval, as it is.
+    pub(crate) fn single(it: IterationEstimate, count: u64) -> Self {
+        AdaptiveIntegral {
+            estimate: Estimate {
+                mean: it.estimate,
+                std_error: it.std_error,
+                count,
+                dof: 0,
+            },
+            iterations: vec![it],
+            warmup: 0,
+            chi2_dof: f64::NAN,
+            q: f64::NAN,
+        }
+    }
+
     /// Whether the kept iterations disagree (`Q < 0.05`): the weighted average is then not
     /// trustworthy.
     pub fn inconsistent(&self) -> bool {

@@ -120,9 +120,9 @@ impl Strata {
     /// their sum; returns the total.
     pub fn allocate(&self, sigf: &[f64], sum_sigf: f64, counts: &mut [u64]) -> u64 {
         if !self.redistributes() {
-            let each = (self.evals / self.hypercubes).max(2);
-            counts.fill(each);
-            return each * self.hypercubes;
+            // Without redistribution n_min is the whole budget's equal share.
+            counts.fill(self.min_per_cube);
+            return self.min_per_cube * self.hypercubes;
         }
         let per_weight = self.neval_frac * self.evals as f64 / sum_sigf;
         let mut total = 0;

@@ -22,11 +22,14 @@
 //! task: no `k × k` covariance.
 
 use super::error::AdaptiveError;
+use super::evaluation::{check_shape, evaluate, nonfinite_warning};
 use super::map::{MAX_INCREMENTS, MapTraining, VegasMap};
 use super::result::AdaptiveIntegral;
 use super::strata::Strata;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
-use crate::estimate::{BadSample, BoxDomain, NonFinitePolicy, PointEstimator, Stop, Weighted};
+use crate::estimate::{
+    BoxDomain, NonFinitePolicy, PointEstimator, Stop, Weighted, valid_tolerance,
+};
 use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
 use crate::warp::normal_quantile;
@@ -215,15 +218,12 @@ impl Vegas {
     /// # Errors
     /// [`AdaptiveError`] for each parameter outside its range.
     pub fn check(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
-        if dim == 0 {
-            return Err(AdaptiveError::Dimension);
-        }
-        if self.adapt_to >= outputs {
-            return Err(AdaptiveError::Output {
-                output: self.adapt_to,
-                outputs,
-            });
-        }
+        self.layout(dim, outputs).map(|_| ())
+    }
+
+    /// The stratification of a run, after every check of [`check`](Self::check).
+    fn layout(&self, dim: usize, outputs: usize) -> Result<Strata, AdaptiveError> {
+        check_shape(dim, outputs, self.adapt_to)?;
         if !(4..=MAX_EVALS).contains(&self.evals) {
             return Err(AdaptiveError::Evaluations {
                 evaluations: self.evals,
@@ -261,14 +261,10 @@ impl Vegas {
                 integrand: dim,
             });
         }
-        if let Some((abs, rel)) = self.tolerance {
-            let ok = abs >= 0.0
-                && abs.is_finite()
-                && (0.0..1.0).contains(&rel)
-                && (abs > 0.0 || rel > 0.0);
-            if !ok {
-                return Err(AdaptiveError::Tolerance { abs, rel });
-            }
+        if let Some((abs, rel)) = self.tolerance
+            && !valid_tolerance(abs, rel)
+        {
+            return Err(AdaptiveError::Tolerance { abs, rel });
         }
         if !(self.confidence > 0.0 && self.confidence < 1.0) {
             return Err(AdaptiveError::Parameter {
@@ -277,8 +273,7 @@ impl Vegas {
                 expected: "a confidence must lie in (0, 1)",
             });
         }
-        Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)?;
-        Ok(())
+        Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)
     }
 
     /// `∫ f` over a box by VEGAS in the box's unit-cube coordinates.
@@ -303,8 +298,7 @@ impl Vegas {
     /// non-finite value under [`NonFinitePolicy::Error`].
     pub fn run(&self, est: &(impl PointEstimator + ?Sized)) -> Result<VegasResult, AdaptiveError> {
         let (dim, k) = (est.dim(), est.outputs());
-        self.check(dim, k)?;
-        let strata = Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)?;
+        let strata = self.layout(dim, k)?;
         let mut map = match &self.map {
             Some(m) => resized(m, &strata.increments)?,
             None => VegasMap::uniform_axes(&strata.increments)?,
@@ -410,11 +404,7 @@ impl Vegas {
                     .to_owned(),
             );
         }
-        if nonfinite > 0 {
-            warnings.push(format!(
-                "{nonfinite} non-finite values were counted as 0: the estimate leaves out whatever they stood for"
-            ));
-        }
+        warnings.extend(nonfinite_warning(nonfinite));
         Ok(VegasResult {
             outputs,
             map,
@@ -477,18 +467,8 @@ impl Vegas {
                     y[j] = low[j] + u * inv[j];
                 }
                 let jac = map.map_cells(y, &mut x, &mut cells);
-                if let Err(BadSample::NonFinite(value) | BadSample::ZeroPdf { f: value }) =
-                    est.eval(&x, &mut scratch, &mut out)
-                {
-                    if self.nonfinite == NonFinitePolicy::Error {
-                        return Err(AdaptiveError::NonFinite {
-                            point: x.clone(),
-                            value,
-                        });
-                    }
-                    sums.nonfinite += 1;
-                    out.fill(0.0);
-                }
+                let policy = self.nonfinite;
+                evaluate(est, &x, &mut scratch, &mut out, policy, &mut sums.nonfinite)?;
                 for j in 0..k {
                     let v = jac * out[j];
                     if i == 0 {

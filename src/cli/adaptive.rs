@@ -230,13 +230,9 @@ impl Run<'_> {
         if let Some(path) = &args.map_out {
             super::output::check_distinct(&[("--map-out", path)])?;
         }
-        let confidence = if self.tolerance.abs_tol.is_some() || self.tolerance.rel_tol.is_some() {
-            0.99
-        } else {
-            0.95
-        };
-        let (output, evaluations, extra, warnings, nonfinite) = match self.method.vegas(args.evals)
-        {
+        let to_tolerance = self.tolerance.abs_tol.is_some() || self.tolerance.rel_tol.is_some();
+        let confidence = if to_tolerance { 0.99 } else { 0.95 };
+        let report = match self.method.vegas(args.evals) {
             Some(mut v) => {
                 v = v
                     .iterations(args.iterations)
@@ -251,7 +247,7 @@ impl Run<'_> {
                 if let Some(path) = &args.map_in {
                     v = v.map(VegasMap::read(path).map_err(flagged)?);
                 }
-                if confidence == 0.99 {
+                if to_tolerance {
                     v = v
                         .tolerance(
                             self.tolerance.abs_tol.unwrap_or(0.0),
@@ -260,44 +256,49 @@ impl Run<'_> {
                         .confidence(confidence);
                 }
                 v.check(est.dim(), est.outputs()).map_err(flagged)?;
-                let r = v.run(est).map_err(flagged)?;
+                let mut r = v.run(est).map_err(flagged)?;
                 if let Some(path) = &args.map_out {
                     r.map.write(path).map_err(flagged)?;
                 }
-                let extra = Extra::Vegas {
-                    strata: r.strata,
-                    stopped: r.stopped,
-                };
-                (
-                    r.outputs.into_iter().next(),
-                    r.evaluations,
-                    extra,
-                    r.warnings,
-                    r.nonfinite,
-                )
+                let mut report = self.report(
+                    r.outputs.swap_remove(0),
+                    (r.evaluations, r.nonfinite, r.warnings),
+                    confidence,
+                    start,
+                );
+                report.strata = Some(r.strata);
+                report.stopped = r.stopped;
+                report
             }
             None => {
                 let m = Miser::new(args.evals).seed(self.seed).nonfinite(policy);
                 m.check(est.dim(), est.outputs()).map_err(flagged)?;
-                let r = m.run(est).map_err(flagged)?;
-                let extra = Extra::Miser { regions: r.regions };
-                (
-                    r.outputs.into_iter().next(),
-                    r.evaluations,
-                    extra,
-                    r.warnings,
-                    r.nonfinite,
-                )
+                let mut r = m.run(est).map_err(flagged)?;
+                let mut report = self.report(
+                    r.outputs.swap_remove(0),
+                    (r.evaluations, r.nonfinite, r.warnings),
+                    confidence,
+                    start,
+                );
+                report.regions = Some(r.regions);
+                report
             }
         };
-        let o: AdaptiveIntegral = output.expect("one output");
+        report.print(self.json)
+    }
+
+    /// The report of output `o` of a run that spent `evaluations`, counted `nonfinite` values
+    /// and warned `warnings`; the method's own fields are left for the caller.
+    fn report(
+        &self,
+        o: AdaptiveIntegral,
+        (evaluations, nonfinite, warnings): (u64, u64, Vec<String>),
+        confidence: f64,
+        start: std::time::Instant,
+    ) -> AdaptiveReport {
         let (lo, hi) = o.estimate.interval(confidence);
         let finite = |x: f64| x.is_finite().then_some(x);
-        let (strata, regions, stopped) = match extra {
-            Extra::Vegas { strata, stopped } => (Some(strata), None, stopped),
-            Extra::Miser { regions } => (None, Some(regions), None),
-        };
-        let report = AdaptiveReport {
+        AdaptiveReport {
             estimate: o.estimate.mean,
             std_error: o.estimate.std_error,
             ci_low: lo,
@@ -313,25 +314,13 @@ impl Run<'_> {
             chi2_dof: finite(o.chi2_dof),
             q: finite(o.q),
             elapsed_s: super::seconds(start),
-            strata,
-            regions,
-            stopped,
+            strata: None,
+            regions: None,
+            stopped: None,
             nonfinite: (nonfinite > 0).then_some(nonfinite),
             warnings,
-        };
-        report.print(self.json)
+        }
     }
-}
-
-/// What only one kind of method reports.
-enum Extra {
-    Vegas {
-        strata: Vec<usize>,
-        stopped: Option<Stop>,
-    },
-    Miser {
-        regions: u64,
-    },
 }
 
 impl AdaptiveReport {

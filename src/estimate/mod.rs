@@ -40,6 +40,7 @@ pub(crate) use point_estimator::Weighted;
 pub use point_estimator::{BadSample, FnIntegrand, PointEstimator};
 pub use product::{Marginal, ProductProposal};
 pub use proposal::{BoxDomain, Proposal, ProposalError};
+pub(crate) use stopping::valid_tolerance;
 pub use stopping::{
     Bounded, Criterion, DEFAULT_MAX_SAMPLES, Step, Stop, StoppedIntegral, StoppingError,
     ToleranceRun,

@@ -338,10 +338,11 @@ impl ConvergenceStudy {
             .iter()
             .enumerate()
             .flat_map(|(c, curve)| {
-                curve.sizes.iter().flat_map(move |&(requested, n)| {
-                    (0..self.replicates)
-                        .map(move |r| (c, if c < self.designs.len() { n } else { requested }, r))
-                })
+                // Designs are built at the size used; a method at that budget spends the same.
+                curve
+                    .sizes
+                    .iter()
+                    .flat_map(move |&(_, n)| (0..self.replicates).map(move |r| (c, n, r)))
             })
             .collect();
         let results: Vec<Result<(f64, f64), ConvergenceError>> = tasks

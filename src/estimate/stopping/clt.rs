@@ -31,7 +31,6 @@ pub(super) fn run(
 ) -> Result<StoppedIntegral, IntegrateError> {
     let k = est.outputs();
     let samplers = cx.samplers(est.dim(), 1, cx.max_samples)?;
-    let confidence = 1.0 - cx.alpha;
     let z = cx.z();
     let mut r = StoppedIntegral::new(Criterion::Clt);
     let (mut start, mut n) = (0, PILOT);
@@ -39,13 +38,7 @@ pub(super) fn run(
         let acc = cx.evaluate(est, &samplers, start, start + n)?;
         r.samples_used += n;
         let integrals = cx.integrator.integrals(&acc, n, (est.dim(), k), None)?;
-        let outputs = integrals
-            .iter()
-            .map(|i| {
-                let (low, high) = i.estimate.interval(confidence);
-                cx.bound(*i, 0.5 * (high - low))
-            })
-            .collect();
+        let outputs = cx.interval_bounds(&integrals);
         r.record(outputs, n, false);
         let remaining = cx.max_samples - r.samples_used;
         let wanted = integrals

@@ -231,6 +231,12 @@ pub enum StoppingError {
     NonFiniteCount,
 }
 
+/// Whether `max(abs, rel·|μ|)` is a tolerance a run can aim at: `abs ≥ 0` finite,
+/// `0 ≤ rel < 1`, not both 0. Shared by every run to a tolerance (the adaptive methods too).
+pub(crate) fn valid_tolerance(abs: f64, rel: f64) -> bool {
+    Tolerance { abs, rel }.is_valid()
+}
+
 /// The tolerance `τ(μ) = max(abs, rel·|μ|)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Tolerance {
@@ -239,6 +245,14 @@ struct Tolerance {
 }
 
 impl Tolerance {
+    /// Whether the tolerance is one a run can aim at: `abs ≥ 0` finite, `0 ≤ rel < 1`, not both 0.
+    fn is_valid(self) -> bool {
+        self.abs.is_finite()
+            && self.abs >= 0.0
+            && (0.0..1.0).contains(&self.rel)
+            && self.abs + self.rel > 0.0
+    }
+
     /// `τ(value)`.
     fn at(self, value: f64) -> f64 {
         self.abs.max(self.rel * value.abs())
@@ -332,8 +346,7 @@ impl ToleranceRun {
     /// [`IntegrateError::Replicates`].
     pub fn check(&self, dim: usize, outputs: usize) -> Result<Criterion, IntegrateError> {
         let Tolerance { abs, rel } = self.tolerance;
-        let valid = abs.is_finite() && abs >= 0.0 && (0.0..1.0).contains(&rel) && abs + rel > 0.0;
-        if !valid {
+        if !valid_tolerance(abs, rel) {
             return Err(StoppingError::Tolerance { abs, rel }.into());
         }
         if !(self.alpha > 0.0 && self.alpha < 1.0) {
@@ -462,6 +475,17 @@ impl Context<'_> {
             end,
             self.integrator.nonfinite_policy(),
         )
+    }
+
+    /// Each integral's interval at the run's confidence, judged against the tolerance.
+    fn interval_bounds(&self, integrals: &[Integral]) -> Vec<Bounded> {
+        integrals
+            .iter()
+            .map(|i| {
+                let (low, high) = i.estimate.interval(1.0 - self.alpha);
+                self.bound(*i, 0.5 * (high - low))
+            })
+            .collect()
     }
 
     /// `integral` with the half-width `half_width` judged against the tolerance.

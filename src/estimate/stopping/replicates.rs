@@ -34,7 +34,6 @@ pub(super) fn run(
     } else {
         n
     };
-    let confidence = 1.0 - cx.alpha;
     let mut samplers = cx.samplers(dim, replicates, capacity)?;
     let mut acc = cx.evaluate(est, &samplers, 0, n)?;
     let mut r = StoppedIntegral::new(Criterion::Replicates);
@@ -50,13 +49,7 @@ pub(super) fn run(
             .find(|(_, m)| *m <= n / 4)
             .map(|(a, m)| (a.as_slice(), *m));
         let integrals = cx.integrator.integrals(&acc, n, (dim, k), prefix)?;
-        let outputs = integrals
-            .iter()
-            .map(|i| {
-                let (low, high) = i.estimate.interval(confidence);
-                cx.bound(*i, 0.5 * (high - low))
-            })
-            .collect();
+        let outputs = cx.interval_bounds(&integrals);
         r.record(outputs, n, restart);
         if r.met() {
             return Ok(r);

@@ -39,6 +39,7 @@ pub mod geometry;
 mod hash;
 pub mod io;
 pub mod light;
+pub mod memory;
 pub mod name;
 pub mod plot;
 pub mod render;

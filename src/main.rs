@@ -19,6 +19,12 @@ fn main() -> ExitCode {
         }
         default_hook(info);
     }));
+    // Interrupted: no half-written file stays behind (unnamed temporaries need nothing; named
+    // ones, on file systems without them, are removed here). 128 + SIGINT, as a shell reports it.
+    let _ = ctrlc::set_handler(|| {
+        mcint::io::remove_partial_files();
+        std::process::exit(130);
+    });
     let (args, given) = match cli::parse() {
         Ok(parsed) => parsed,
         Err(e) => return cli::report_parse_error(e),

@@ -6,9 +6,10 @@ use std::path::Path;
 
 /// The library's modules, lowest first: core utilities, the core (samplers, warps, estimators,
 /// discrepancies), then geometry → light → render → experiment → plot.
-const ORDER: [&str; 14] = [
+const ORDER: [&str; 15] = [
     "hash",
     "name",
+    "memory",
     "io",
     "stream",
     "sampler",

@@ -99,38 +99,53 @@ trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
-/// Draws `figure` on a PNG or SVG canvas of `size` pixels, written atomically to `path`.
+/// Draws `figure` on a PNG or SVG canvas of `size` pixels in memory, then writes it atomically
+/// to `path`.
 fn with_canvas(path: &Path, size: (u32, u32), figure: &impl Figure) -> Result<(), PlotError> {
     let format = format(path)?;
     register_font()?;
-    let mut drawn = Ok(());
-    crate::io::write_atomic_with(path, |tmp| {
-        let result = match format {
-            Format::Png => {
-                let root = BitMapBackend::new(tmp, size).into_drawing_area();
+    let draw = |reason: String| PlotError::Draw {
+        path: path.to_owned(),
+        reason,
+    };
+    let bytes = match format {
+        Format::Png => {
+            let (w, h) = size;
+            crate::memory::check(
+                "the picture",
+                crate::memory::times(u64::from(w) * u64::from(h), 3),
+            )
+            .map_err(|e| draw(e.to_string()))?;
+            let mut rgb = vec![0u8; w as usize * h as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
                 figure
                     .draw(&root)
                     .and_then(|()| root.present().map_err(|e| e.to_string()))
+                    .map_err(draw)?;
             }
-            Format::Svg => {
-                let root = SVGBackend::new(tmp, size).into_drawing_area();
+            let mut png = Vec::new();
+            {
+                use image::ImageEncoder;
+                image::codecs::png::PngEncoder::new(&mut png)
+                    .write_image(&rgb, w, h, image::ColorType::Rgb8)
+                    .map_err(|e| draw(e.to_string()))?;
+            }
+            png
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
                 figure
                     .draw(&root)
                     .and_then(|()| root.present().map_err(|e| e.to_string()))
+                    .map_err(draw)?;
             }
-        };
-        result.map_err(|reason| {
-            drawn = Err(reason.clone());
-            std::io::Error::other(reason)
-        })
-    })
-    .map_err(|e| match drawn {
-        Err(reason) => PlotError::Draw {
-            path: path.to_owned(),
-            reason,
-        },
-        Ok(()) => PlotError::Write(e),
-    })
+            svg.into_bytes()
+        }
+    };
+    Ok(crate::io::write_atomic(path, |w| w.write_all(&bytes))?)
 }
 
 /// A distinct colour per series.

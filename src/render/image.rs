@@ -1,6 +1,6 @@
 //! Linear RGB images: PNG (tone-mapped sRGB), PFM and OpenEXR output, and error metrics.
 
-use crate::io::{OutputError, write_atomic, write_atomic_with};
+use crate::io::{OutputError, write_atomic};
 use glam::DVec3;
 use std::path::{Path, PathBuf};
 
@@ -41,6 +41,14 @@ pub enum ImageError {
         /// The file.
         path: PathBuf,
         /// What is wrong.
+        reason: String,
+    },
+    /// The encoder failed.
+    #[error("cannot encode {}: {reason}", path.display())]
+    Unwritable {
+        /// The file.
+        path: PathBuf,
+        /// The encoder's reason.
         reason: String,
     },
     /// The file could not be written.
@@ -170,16 +178,11 @@ impl Image {
                     .iter()
                     .flat_map(|p| p.to_array().map(srgb8))
                     .collect();
-                write_atomic_with(path, |tmp| {
-                    image::save_buffer_with_format(
-                        tmp,
-                        &bytes,
-                        self.width,
-                        self.height,
-                        image::ColorType::Rgb8,
-                        image::ImageFormat::Png,
-                    )
-                    .map_err(|e| io(&e))
+                write_atomic(path, |w| {
+                    use image::ImageEncoder;
+                    image::codecs::png::PngEncoder::new(w)
+                        .write_image(&bytes, self.width, self.height, image::ColorType::Rgb8)
+                        .map_err(|e| io(&e))
                 })?;
             }
             Format::Pfm => write_atomic(path, |w| {
@@ -194,18 +197,23 @@ impl Image {
                 }
                 Ok(())
             })?,
-            Format::Exr => write_atomic_with(path, |tmp| {
-                exr::prelude::write_rgb_file(
-                    tmp,
-                    self.width as usize,
-                    self.height as usize,
-                    |x, y| {
-                        let p = self.pixels[y * self.width as usize + x];
-                        (p.x as f32, p.y as f32, p.z as f32)
-                    },
-                )
-                .map_err(|e| io(&e))
-            })?,
+            Format::Exr => {
+                use exr::prelude::{Image as ExrImage, SpecificChannels, Vec2, WritableImage};
+                let width = self.width as usize;
+                let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+                    let p = self.pixels[y * width + x];
+                    (p.x as f32, p.y as f32, p.z as f32)
+                });
+                let mut bytes = std::io::Cursor::new(Vec::new());
+                ExrImage::from_channels((width, self.height as usize), channels)
+                    .write()
+                    .to_buffered(&mut bytes)
+                    .map_err(|e| ImageError::Unwritable {
+                        path: path.to_owned(),
+                        reason: e.to_string(),
+                    })?;
+                write_atomic(path, |w| w.write_all(bytes.get_ref()))?;
+            }
         }
         Ok(())
     }

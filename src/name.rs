@@ -1,5 +1,5 @@
 //! Names of choices (samplers, strategies, problems…) and the error of a name that is none of
-//! them.
+//! them; [`number`], how messages print a number someone gave.
 
 use std::fmt;
 
@@ -66,4 +66,23 @@ pub(crate) fn parse<T: Copy>(
         let known: Vec<&'static str> = all.iter().map(|&v| name(v)).collect();
         UnknownName::new(what, s, &known)
     })
+}
+
+/// `x` as a message prints it: plainly where that is short (`0.5`, `1024`, `-3`), in scientific
+/// notation for magnitudes from `10¹⁶` or below `10⁻⁴` (`1e300`, not 301 digits), and `NaN`,
+/// `inf`, `-inf` as Rust writes them.
+///
+/// ```
+/// use mcint::name::number;
+/// assert_eq!(number(0.5), "0.5");
+/// assert_eq!(number(-1e300), "-1e300");
+/// assert_eq!(number(2.5e-7), "2.5e-7");
+/// ```
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }

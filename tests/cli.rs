@@ -235,7 +235,7 @@ fn bad_input_gets_one_line_and_a_non_zero_exit() {
             &["points", "--dim", "2", "--samples", "4", "--format", "xml"],
             "csv, json",
         ),
-        (&["pi", "--threads", "0"], "between 1 and"),
+        (&["pi", "--threads", "0"], "whole number from 1 to"),
         (&["frobnicate"], "frobnicate"),
         (
             &[

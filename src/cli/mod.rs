@@ -75,7 +75,18 @@ const THREADS_PER_CORE: usize = 8;
 /// given on it (not defaulted), so that options which do not apply can be refused.
 pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
     use clap::{CommandFactory, FromArgMatches};
-    let matches = Cli::command().try_get_matches()?;
+    // A negative number is read as the value of the option before it (so `--samples -1` is
+    // refused by `--samples`'s own parser, naming it), not as an unknown flag.
+    let command = Cli::command().mut_subcommands(|sub| {
+        sub.mut_args(|arg| {
+            if arg.get_action().takes_values() {
+                arg.allow_negative_numbers(true)
+            } else {
+                arg
+            }
+        })
+    });
+    let matches = command.try_get_matches()?;
     let cli = Cli::from_arg_matches(&matches)?;
     let given = matches
         .subcommand()
@@ -93,19 +104,7 @@ pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
 
 /// Runs the parsed command line; `given` as [`parse`] returns it.
 pub fn run(cli: Cli, given: &[String]) -> CliResult {
-    if let Some(t) = cli.threads {
-        let cores = std::thread::available_parallelism().map_or(1, usize::from);
-        let max = THREADS_PER_CORE * cores;
-        if t == 0 || t > max {
-            return Err(format!(
-                "--threads must be between 1 and {max} ({THREADS_PER_CORE} per core on this machine's {cores}), got {t}; leave it out to use every core"
-            )
-            .into());
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global()?;
-    }
+    start_threads(cli.threads)?;
     let quiet = cli.quiet;
     match cli.command {
         Command::Points(a) => points::run(a),
@@ -167,6 +166,47 @@ pub fn report_parse_error(e: clap::Error) -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// The stack each worker thread reserves: Rust's default for spawned threads, or
+/// `RUST_MIN_STACK` where set (address space, counted by `ulimit -v` whether touched or not).
+fn thread_stack() -> u64 {
+    std::env::var("RUST_MIN_STACK")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(2 << 20)
+}
+
+/// Starts the global worker pool with `--threads`, else `RAYON_NUM_THREADS`, else one thread per
+/// core: the count is checked the same way wherever it comes from (1 to 8 per core) and its
+/// stacks against the memory budget before any thread starts.
+fn start_threads(flag: Option<usize>) -> CliResult {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let max = THREADS_PER_CORE * cores;
+    let (source, threads) = match (flag, std::env::var("RAYON_NUM_THREADS")) {
+        (Some(t), _) => ("--threads", t.to_string()),
+        (None, Ok(t)) => ("RAYON_NUM_THREADS", t),
+        (None, Err(_)) => ("", cores.to_string()),
+    };
+    let valid = threads
+        .trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|t| (1..=max).contains(t));
+    let Some(threads) = valid else {
+        return Err(format!(
+            "{source} must be a whole number from 1 to {max} ({THREADS_PER_CORE} per core on this machine's {cores}), got '{threads}'; {} to use every core",
+            if source == "--threads" { "leave it out" } else { "unset it" }
+        )
+        .into());
+    };
+    let stacks = mcint::memory::times(threads as u64, thread_stack());
+    mcint::memory::check("the worker threads' stacks", stacks)
+        .map_err(|e| format!("{threads} worker threads: {e}; use fewer threads"))?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()?;
+    Ok(())
 }
 
 /// Seconds since `start`.

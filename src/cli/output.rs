@@ -10,11 +10,7 @@ use std::path::{Path, PathBuf};
 pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
     for (k, (flag, path)) in outputs.iter().enumerate() {
         mcint::io::check_output(path).map_err(|e| format!("{flag}: {e}"))?;
-        let canonical = canonical(path);
-        if let Some((other, _)) = outputs[..k]
-            .iter()
-            .find(|(_, p)| canonical == self::canonical(p))
-        {
+        if let Some((other, _)) = outputs[..k].iter().find(|(_, p)| same_file(path, p)) {
             return Err(format!(
                 "{flag} and {other} name the same file {}; give each output its own file",
                 path.display()
@@ -25,8 +21,23 @@ pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// The path with its folder resolved (the file itself may not exist yet).
-pub fn canonical(path: &Path) -> PathBuf {
+/// Whether writing `a` and `b` would write one file: the same path once links are followed, or
+/// two hard links of one file. A character device (`/dev/null`) is never "the same file": each
+/// output streams through it on its own.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::{FileTypeExt, MetadataExt};
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(ma), Ok(mb)) => {
+            !ma.file_type().is_char_device() && ma.dev() == mb.dev() && ma.ino() == mb.ino()
+        }
+        _ => canonical(a) == canonical(b),
+    }
+}
+
+/// The file writing `path` writes, with its folder resolved (symbolic links followed; the file
+/// itself may not exist yet).
+fn canonical(path: &Path) -> PathBuf {
+    let path = &mcint::io::write_target(path).unwrap_or_else(|_| path.to_owned());
     let name = path.file_name().map(PathBuf::from).unwrap_or_default();
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,

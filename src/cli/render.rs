@@ -112,9 +112,7 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     }
     super::output::check_distinct(&outputs)?;
     if let Some(r) = &args.reference
-        && let Some((flag, _)) = outputs
-            .iter()
-            .find(|(_, p)| super::output::canonical(p) == super::output::canonical(r))
+        && let Some((flag, _)) = outputs.iter().find(|(_, p)| super::output::same_file(p, r))
     {
         return Err(format!(
             "--reference {} is also the {flag} output; write the new render elsewhere",

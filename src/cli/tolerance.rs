@@ -111,8 +111,9 @@ impl StoppedReport {
     pub fn new(r: &StoppedIntegral, args: &ToleranceArgs, mut report: Report) -> Self {
         let o = r.outputs[0];
         report.estimate = o.estimate;
-        report.ci_low = Some(o.estimate - o.half_width);
-        report.ci_high = Some(o.estimate + o.half_width);
+        let (low, high) = o.interval();
+        report.ci_low = Some(low);
+        report.ci_high = Some(high);
         report.abs_error = report.exact.map(|x| (o.estimate - x).abs());
         StoppedReport {
             report,

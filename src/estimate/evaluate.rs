@@ -78,34 +78,84 @@ impl Buffers {
 }
 
 /// Points `start..end` of every sampler in `samplers` (one per replicate), in parallel over
-/// (replicate, chunk) tasks: each replicate's accumulators.
+/// replicates and chunks: each replicate's accumulators.
+///
+/// The chunks of a replicate are reduced by the same tree as [`MeanVar::merge_pairwise`] (the
+/// left half holds `⌈c/2⌉` chunks), evaluated as it is walked: the memory is the depth of the
+/// tree, not the number of chunks, so a range of any length runs in constant memory per
+/// replicate and gives the same bits as merging a table of every chunk.
 ///
 /// # Errors
-/// The first failing point's [`IntegrateError`], in task order.
+/// The first failing point's [`IntegrateError`], in (replicate, chunk) order.
 pub(crate) fn evaluate_replicates(
     est: &(impl PointEstimator + ?Sized),
-    samplers: &[impl Sampler],
+    samplers: &[impl Sampler + Sync],
     start: u64,
     end: u64,
     policy: NonFinitePolicy,
 ) -> Result<Vec<Accumulated>, IntegrateError> {
     let chunks = chunk_count(start, end);
-    let parts: Vec<Result<Accumulated, IntegrateError>> = (0..samplers.len() as u64 * chunks)
-        .into_par_iter()
-        .map_init(
-            || Buffers::new(est),
-            |buffers, task| {
-                let sampler = &samplers[(task / chunks) as usize];
-                let (a, b) = chunk_range(start, end, task % chunks);
-                run_chunk(est, sampler, a, b, policy, buffers)
-            },
-        )
+    let parts: Vec<Result<Accumulated, IntegrateError>> = samplers
+        .par_iter()
+        .map(|sampler| reduce_chunks(est, sampler, (start, end), (0, chunks), policy))
         .collect();
-    let parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
-    Ok(parts
-        .chunks(chunks.max(1) as usize)
-        .map(|tasks| Accumulated::pairwise(tasks, est.outputs()))
-        .collect())
+    parts.into_iter().collect()
+}
+
+/// Chunks below this many are reduced on one thread, with one set of buffers.
+const SERIAL_CHUNKS: u64 = 8;
+
+/// Chunks `c0..c1` of `range`, reduced by [`MeanVar::merge_pairwise`]'s tree.
+fn reduce_chunks(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &(impl Sampler + Sync),
+    range: (u64, u64),
+    (c0, c1): (u64, u64),
+    policy: NonFinitePolicy,
+) -> Result<Accumulated, IntegrateError> {
+    if c1 - c0 <= SERIAL_CHUNKS {
+        let mut buffers = Buffers::new(est);
+        return reduce_serial(est, sampler, range, (c0, c1), policy, &mut buffers);
+    }
+    let mid = c0 + (c1 - c0).div_ceil(2);
+    let (left, right) = rayon::join(
+        || reduce_chunks(est, sampler, range, (c0, mid), policy),
+        || reduce_chunks(est, sampler, range, (mid, c1), policy),
+    );
+    let mut left = left?;
+    left.merge(&right?);
+    Ok(left)
+}
+
+/// [`reduce_chunks`] on the calling thread.
+fn reduce_serial(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    range: (u64, u64),
+    (c0, c1): (u64, u64),
+    policy: NonFinitePolicy,
+    buffers: &mut Buffers,
+) -> Result<Accumulated, IntegrateError> {
+    match c1 - c0 {
+        0 => Ok(Accumulated::empty(est.outputs())),
+        1 => {
+            let (a, b) = chunk_range(range.0, range.1, c0);
+            run_chunk(est, sampler, a, b, policy, buffers)
+        }
+        n => {
+            let mid = c0 + n.div_ceil(2);
+            let mut left = reduce_serial(est, sampler, range, (c0, mid), policy, buffers)?;
+            left.merge(&reduce_serial(
+                est,
+                sampler,
+                range,
+                (mid, c1),
+                policy,
+                buffers,
+            )?);
+            Ok(left)
+        }
+    }
 }
 
 /// The values of the points of a Gray-code-ordered base-2 digital sequence (point `i` is the

@@ -148,7 +148,8 @@ pub enum FunctionError {
     /// The parameters make the integral infinite or undefined (an `a` so small that a Gaussian
     /// is flat to the last bit, say).
     #[error(
-        "the {family} family with these parameters has no finite integral (exact value {value}); choose a nearer 1"
+        "the {family} family with these parameters has no finite integral (exact value {}); choose a nearer 1",
+        crate::name::number(*value)
     )]
     NoFiniteIntegral {
         /// The family.

@@ -117,7 +117,7 @@ pub enum ProblemError {
     #[error(transparent)]
     Irradiance(#[from] IrradianceError),
     /// The exact value is not finite: the parameters make the problem meaningless.
-    #[error("the exact value of {name} is {value}: the parameters give no finite integral")]
+    #[error("the exact value of {name} is {}: the parameters give no finite integral", crate::name::number(*value))]
     NonFinite {
         /// The problem.
         name: String,

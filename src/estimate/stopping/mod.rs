@@ -159,6 +159,16 @@ pub struct Bounded {
     pub integral: Integral,
 }
 
+impl Bounded {
+    /// The interval `[low, high]`: the plain estimate ± [`half_width`](Self::half_width). The
+    /// reported [`estimate`](Self::estimate) lies inside it, shifted from its centre where a
+    /// relative tolerance makes `τ` differ at the two ends.
+    pub fn interval(&self) -> (f64, f64) {
+        let centre = self.integral.estimate.mean;
+        (centre - self.half_width, centre + self.half_width)
+    }
+}
+
 /// The result of a run to a tolerance.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StoppedIntegral {
@@ -182,7 +192,9 @@ pub struct StoppedIntegral {
 pub enum StoppingError {
     /// A tolerance that is negative or not finite, or both tolerances zero.
     #[error(
-        "the tolerances need abs ≥ 0 and 0 ≤ rel < 1, finite, not both 0 (got abs {abs}, rel {rel})"
+        "the tolerances need abs ≥ 0 and 0 ≤ rel < 1, finite, not both 0 (got abs {}, rel {})",
+        crate::name::number(*abs),
+        crate::name::number(*rel)
     )]
     Tolerance {
         /// The absolute tolerance.
@@ -191,7 +203,7 @@ pub enum StoppingError {
         rel: f64,
     },
     /// A confidence outside `(0, 1)`.
-    #[error("the confidence must lie in (0, 1) (got {confidence})")]
+    #[error("the confidence must lie in (0, 1) (got {})", crate::name::number(*confidence))]
     Confidence {
         /// The confidence asked for.
         confidence: f64,
@@ -260,11 +272,18 @@ impl Tolerance {
 
     /// The interval `estimate ± half_width` judged against the tolerance: the reported value,
     /// the tolerance there, and whether it is met.
+    ///
+    /// The value `½(low + high + τ(low) − τ(high))` is computed as `estimate + ½(τ(low) −
+    /// τ(high))`: the shift is a difference of two tolerances, exactly 0 where the absolute
+    /// tolerance holds at both ends, so a tolerance far above `|μ|` cannot cancel the estimate's
+    /// digits away. The shift is at most `rel · half_width`, so the value stays inside the
+    /// interval (clamped there against rounding).
     fn judge(self, estimate: f64, half_width: f64) -> (f64, f64, bool) {
         let (low, high) = (estimate - half_width, estimate + half_width);
         let (tl, th) = (self.at(low), self.at(high));
-        let value = 0.5 * (low + high + tl - th);
-        (value, self.at(value), high - low <= tl + th)
+        let value = (estimate + 0.5 * (tl - th)).max(low).min(high);
+        let met = 2.0 * half_width <= tl + th;
+        (value, self.at(value), met)
     }
 }
 

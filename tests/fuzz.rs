@@ -8,8 +8,10 @@
 //! never a panic (101), an abort (134), a kill for memory (137) or a timeout: each run has
 //! 4 GiB of address space (`ulimit -v`) and 60 s. Sizes that are valid but merely large (2^40
 //! points asked for on purpose) are a request for work, not a fault, and are left out of the
-//! generators; invalid sizes of every kind are in. Fixed seeds (proptest's deterministic
-//! runner), 160 command lines and 96 scene files, under a minute in all.
+//! generators; invalid sizes of every kind are in: 0, negative, NaN, ±inf, 1e300, 2^32 ± 1,
+//! 2^64 − 1 for every numeric flag. Outputs include a FIFO nobody reads, a socket, a symbolic
+//! link and a hard link, each of which must still be what it was after the run. Fixed seeds
+//! (proptest's deterministic runner), 256 command lines and 96 scene files.
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -162,17 +164,37 @@ fn value(good: &'static [&'static str], bad: &'static [&'static str]) -> BoxedSt
 const BAD_SIZES: &[&str] = &[
     "0",
     "-1",
+    "4294967295",
+    "4294967296",
     "4294967297",
     "18446744073709551615",
     "18446744073709551616",
     "1e3",
+    "1e300",
     "nan",
+    "inf",
     "x",
     "",
 ];
 /// Numbers of every extreme kind, and non-numbers.
 const BAD_FLOATS: &[&str] = &[
-    "1e-320", "1e308", "-1e308", "1e100", "-1e100", "nan", "inf", "-inf", "x", "",
+    "0",
+    "-0",
+    "1e-320",
+    "1e300",
+    "-1e300",
+    "1e308",
+    "-1e308",
+    "1e100",
+    "-1e100",
+    "4294967295",
+    "4294967297",
+    "18446744073709551615",
+    "nan",
+    "inf",
+    "-inf",
+    "x",
+    "",
 ];
 const FLOATS: &[&str] = &["0", "1", "-1", "0.5", "2", "0.3"];
 const SAMPLERS: &[&str] = &["uniform", "stratified", "lhs", "sobol", "halton"];
@@ -266,6 +288,45 @@ fn design() -> Vec<Opt> {
             value(&["0", "7", "18446744073709551615"], &["-1", "x"]),
         ),
         opt("--scramble", value(&["none", "owen", "permute"], &["xor"])),
+        opt("--threads", value(&["1", "2"], BAD_SIZES)),
+    ]
+}
+
+/// The options of a run to a tolerance.
+fn tolerance() -> Vec<Opt> {
+    vec![
+        opt("--abs-tol", value(&["0.01", "0.001", "1e17"], BAD_FLOATS)),
+        opt("--rel-tol", value(&["0.01", "0.5"], BAD_FLOATS)),
+        opt("--max-samples", value(&["4096", "65536"], BAD_SIZES)),
+        opt(
+            "--criterion",
+            value(&["clt", "guaranteed", "replicates", "net"], &["ttest"]),
+        ),
+    ]
+}
+
+/// The options of the adaptive methods.
+fn adaptive() -> Vec<Opt> {
+    let count = || value(&["1", "2", "5"], BAD_SIZES);
+    vec![
+        opt(
+            "--method",
+            value(&["plain", "vegas", "vegas+", "miser"], &["vegas++"]),
+        ),
+        opt("--iterations", count()),
+        opt("--warmup", count()),
+        opt("--evals", value(&["1000", "4000"], BAD_SIZES)),
+        opt("--alpha", value(&["0.5", "1.5"], BAD_FLOATS)),
+        opt("--beta", value(&["0", "0.75"], BAD_FLOATS)),
+        opt("--increments", value(&["10", "100"], BAD_SIZES)),
+        opt(
+            "--map-out",
+            value(&["m.json"], &["nodir/m.json", ".", "fifo"]),
+        ),
+        opt(
+            "--map-in",
+            value(&["missing.json"], &["junk.json", "a.json"]),
+        ),
     ]
 }
 
@@ -340,6 +401,7 @@ fn command_line() -> BoxedStrategy<Vec<String>> {
                 ),
                 json(),
             ],
+            tolerance(),
         ]
         .concat(),
     );
@@ -353,9 +415,17 @@ fn command_line() -> BoxedStrategy<Vec<String>> {
                 opt("--samples", small()),
                 opt("--replicates", value(&["2", "4"], &["0", "1", "x"])),
                 switch("--count-nonfinite"),
-                opt("--state-out", value(&["s.json"], &["nodir/s.json", "."])),
+                opt(
+                    "--state-out",
+                    value(
+                        &["s.json", "link.json", "hard.json"],
+                        &["nodir/s.json", ".", "fifo", "sock"],
+                    ),
+                ),
                 json(),
             ],
+            tolerance(),
+            adaptive(),
         ]
         .concat(),
     );
@@ -519,11 +589,57 @@ fn command_line() -> BoxedStrategy<Vec<String>> {
     .boxed()
 }
 
+/// Outputs that are not plain new files, made in each case's folder: a FIFO nobody reads, a
+/// socket (kept open by the returned listener), a symbolic link to `target.json`, and
+/// `hard.json`, a second name of `hard2.json`.
+fn special_files(dir: &Path) -> std::os::unix::net::UnixListener {
+    assert!(
+        Command::new("mkfifo")
+            .arg(dir.join("fifo"))
+            .status()
+            .unwrap()
+            .success()
+    );
+    std::fs::write(dir.join("target.json"), "old").unwrap();
+    std::os::unix::fs::symlink("target.json", dir.join("link.json")).unwrap();
+    std::fs::write(dir.join("hard2.json"), "old").unwrap();
+    std::fs::hard_link(dir.join("hard2.json"), dir.join("hard.json")).unwrap();
+    std::os::unix::net::UnixListener::bind(dir.join("sock")).unwrap()
+}
+
+/// Every special file is still what it was: no run replaces a node or breaks a link.
+fn special_files_kept(args: &[String], dir: &Path) -> Result<(), TestCaseError> {
+    use std::os::unix::fs::{FileTypeExt, MetadataExt};
+    let kind = |name: &str| std::fs::symlink_metadata(dir.join(name)).unwrap();
+    prop_assert!(
+        kind("fifo").file_type().is_fifo(),
+        "{:?} replaced the FIFO",
+        args
+    );
+    prop_assert!(
+        kind("sock").file_type().is_socket(),
+        "{:?} replaced the socket",
+        args
+    );
+    prop_assert!(
+        kind("link.json").is_symlink(),
+        "{:?} replaced the link",
+        args
+    );
+    prop_assert_eq!(
+        kind("hard.json").ino(),
+        kind("hard2.json").ino(),
+        "{:?} broke the hard link",
+        args
+    );
+    Ok(())
+}
+
 #[test]
 fn every_command_line_exits_cleanly() {
     let base = std::env::temp_dir().join(format!("mcint-fuzz-cli-{}", std::process::id()));
     let case = std::sync::atomic::AtomicU32::new(0);
-    runner(160)
+    runner(256)
         .run(&command_line(), |args| {
             let k = case.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let dir = base.join(k.to_string());
@@ -532,8 +648,10 @@ fn every_command_line_exits_cleanly() {
             for (name, text) in inputs() {
                 std::fs::write(dir.join(name), text).unwrap();
             }
+            let _socket = special_files(&dir);
             let before = files(&dir);
             let o = run(&args, &dir);
+            special_files_kept(&args, &dir)?;
             // Outputs are whatever the run added to its folder.
             let outputs = dir.join(".outputs-view");
             std::fs::create_dir_all(&outputs).unwrap();

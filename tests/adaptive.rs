@@ -1,6 +1,7 @@
 //! VEGAS, VEGAS+ and MISER: the map learns the peak, the estimators beat plain Monte Carlo where
 //! theory says they should, their intervals cover, and bad integrands get the documented
 //! behaviour. Fixed seeds; each statistical threshold states its false-failure probability.
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! The command line: output shapes, thread-count independence and one-line errors.
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! Replicate intervals that collapse are noticed and widened; smooth results are untouched.
+#![cfg(feature = "cli")]
 
 mod common;
 

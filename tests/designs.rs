@@ -1,5 +1,6 @@
 //! A design written outside mcint (the Kronecker sequence of `examples/custom_sampler.rs`)
 //! through the integrator, a run to a tolerance, a convergence study and the renderer.
+#![cfg(feature = "cli")]
 
 #[path = "../examples/custom_sampler.rs"]
 #[allow(dead_code)]

@@ -1,5 +1,6 @@
 //! Estimators: Welford/Chan accuracy, interval coverage, importance sampling, variance
 //! reduction, and bad input.
+#![cfg(feature = "experiment")]
 
 mod common;
 

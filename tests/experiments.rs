@@ -1,4 +1,5 @@
 //! Convergence studies, variance tables and their outputs.
+#![cfg(feature = "cli")]
 
 mod common;
 

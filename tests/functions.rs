@@ -1,5 +1,6 @@
 //! The test functions' closed forms against tensor Gauss–Legendre quadrature in d = 1..3, and
 //! Keister's published values.
+#![cfg(feature = "experiment")]
 
 use mcint::experiment::functions::{Family, TestFunction, gauss_legendre};
 

@@ -12,6 +12,7 @@
 //! 2^64 − 1 for every numeric flag. Outputs include a FIFO nobody reads, a socket, a symbolic
 //! link and a hard link, each of which must still be what it was after the run. Fixed seeds
 //! (proptest's deterministic runner), 256 command lines and 96 scene files.
+#![cfg(feature = "cli")]
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};

@@ -1,6 +1,7 @@
 //! Hemisphere irradiance: closed forms, zero variance where theory says so, interval coverage
 //! for every strategy and light, the variance ordering theory predicts, and light sampling
 //! against its pdf.
+#![cfg(feature = "experiment")]
 
 mod common;
 

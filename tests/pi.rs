@@ -1,4 +1,5 @@
 //! The π estimate: accuracy, honest intervals for iid points, and thread-count independence.
+#![cfg(feature = "experiment")]
 
 use mcint::experiment::pi::{count_inside, estimate_pi};
 use mcint::sampler::SamplerKind;

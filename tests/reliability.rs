@@ -1,5 +1,6 @@
 //! No lost results, no panics or aborts, no silent wrong answers: one test per failure the
 //! reliability review found, each of which this suite saw fail before its fix.
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -3,6 +3,7 @@
 //! memory comes from the machine's real limits, thread counts from anywhere obey one rule, large
 //! tolerances keep the estimate's digits, and messages name the option. Each test failed on the
 //! code before its fix.
+#![cfg(feature = "cli")]
 
 mod common;
 

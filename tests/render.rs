@@ -1,5 +1,6 @@
 //! The ray tracer: furnace tests, the truncated Neumann series, exact pixel coverage,
 //! irradiance with visibility, determinism and malformed scene files.
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -1,5 +1,6 @@
 //! Integration to a tolerance: every criterion's coverage over seeded runs on a smooth and a
 //! peaky Genz integrand, the budget, growth and restarts, thread independence, and the CLI.
+#![cfg(feature = "cli")]
 
 mod common;
 

@@ -89,7 +89,7 @@ impl Buffers {
 /// The first failing point's [`IntegrateError`], in (replicate, chunk) order.
 pub(crate) fn evaluate_replicates(
     est: &(impl PointEstimator + ?Sized),
-    samplers: &[impl Sampler + Sync],
+    samplers: &[impl Sampler],
     start: u64,
     end: u64,
     policy: NonFinitePolicy,
@@ -108,7 +108,7 @@ const SERIAL_CHUNKS: u64 = 8;
 /// Chunks `c0..c1` of `range`, reduced by [`MeanVar::merge_pairwise`]'s tree.
 fn reduce_chunks(
     est: &(impl PointEstimator + ?Sized),
-    sampler: &(impl Sampler + Sync),
+    sampler: &impl Sampler,
     range: (u64, u64),
     (c0, c1): (u64, u64),
     policy: NonFinitePolicy,

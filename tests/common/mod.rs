@@ -3,6 +3,7 @@
 
 use mcint::estimate::{Integrator, PointEstimator};
 use mcint::sampler::{AnySampler, Sampler};
+#[cfg(feature = "cli")]
 use std::process::{Command, Output};
 
 /// All points of `s`, row-major.
@@ -12,6 +13,7 @@ pub fn all_points(s: &AnySampler) -> Vec<f64> {
     v
 }
 
+#[cfg(feature = "cli")]
 /// Runs the `mcint` binary with `args`, with `RAYON_NUM_THREADS` set to `threads` if given.
 pub fn mcint(args: &[&str], threads: Option<&str>) -> Output {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_mcint"));
@@ -22,11 +24,13 @@ pub fn mcint(args: &[&str], threads: Option<&str>) -> Output {
     cmd.output().expect("the binary runs")
 }
 
+#[cfg(feature = "cli")]
 /// The standard output of a run, as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).unwrap()
 }
 
+#[cfg(feature = "cli")]
 /// Runs a successful command and parses its JSON output.
 pub fn json(args: &[&str]) -> serde_json::Value {
     let o = mcint(args, None);
@@ -38,6 +42,7 @@ pub fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout(&o)).unwrap()
 }
 
+#[cfg(feature = "cli")]
 /// Runs a command that must fail and returns its one-line message: exit status 2, nothing on
 /// stdout, one `error:` line on stderr.
 pub fn one_line_error(args: &[&str]) -> String {

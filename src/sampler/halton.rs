@@ -1,6 +1,6 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
-use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind};
 use crate::hash::splitmix;
 use crate::stream::StreamKey;
 
@@ -128,7 +128,7 @@ impl Halton {
     /// [`SamplerError::DimensionTooLarge`] above [`Self::MAX_DIM`],
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
-        check_common(SamplerKind::Halton, dim, n, Self::MAX_SAMPLES)?;
+        SamplerKind::Halton.check_size(dim, n)?;
         let digits_below = |bound: u64, base: u64| {
             let (mut digits, mut power) = (1, base);
             while power < bound {

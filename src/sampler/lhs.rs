@@ -1,6 +1,6 @@
 //! Latin hypercube sampling.
 
-use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind};
 use crate::hash::{GOLDEN_GAMMA, mix64, permute, permute_pow2, splitmix, splitmix_state, unit_f64};
 use crate::stream::StreamKey;
 
@@ -47,7 +47,7 @@ impl LatinHypercube {
     /// # Errors
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64) -> Result<Self, SamplerError> {
-        check_common(SamplerKind::Lhs, dim, n, Self::MAX_SAMPLES)?;
+        SamplerKind::Lhs.check_size(dim, n)?;
         let perm_key = StreamKey::new(seed).child(3).get();
         Ok(LatinHypercube {
             dim,

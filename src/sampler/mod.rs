@@ -193,6 +193,35 @@ impl SamplerKind {
         }
     }
 
+    /// Whether this sampler can build `n` points in `dim` dimensions: the checks its
+    /// constructor makes (every sampler's `new` calls this), without building anything.
+    ///
+    /// # Errors
+    /// [`SamplerError`] for `n = 0`, `dim = 0`, `dim` above [`max_dim`](Self::max_dim), `n`
+    /// beyond the sampler's limit, or a stratified `n` that is not a perfect `dim`-th power.
+    ///
+    /// # Example
+    /// ```
+    /// use mcint::sampler::SamplerKind;
+    ///
+    /// assert!(SamplerKind::Sobol.check_size(2, 1 << 32).is_ok());
+    /// assert!(SamplerKind::Sobol.check_size(2, (1 << 32) + 1).is_err());
+    /// assert!(SamplerKind::Stratified.check_size(2, 1000).is_err());
+    /// ```
+    pub fn check_size(self, dim: usize, n: u64) -> Result<(), SamplerError> {
+        let max_n = match self {
+            SamplerKind::Uniform | SamplerKind::Stratified => u64::MAX,
+            SamplerKind::Lhs => LatinHypercube::MAX_SAMPLES,
+            SamplerKind::Sobol => Sobol::MAX_SAMPLES,
+            SamplerKind::Halton => Halton::MAX_SAMPLES,
+        };
+        check_common(self, dim, n, max_n)?;
+        if self == SamplerKind::Stratified {
+            stratified::check_grid(n, dim)?;
+        }
+        Ok(())
+    }
+
     /// Builds this sampler with its default randomization: `n` points in `dim` dimensions,
     /// every random choice derived from `seed`.
     ///
@@ -328,13 +357,8 @@ impl Sampler for AnySampler {
     }
 }
 
-/// Checks the parameters every sampler shares.
-pub(crate) fn check_common(
-    sampler: SamplerKind,
-    dim: usize,
-    n: u64,
-    max_n: u64,
-) -> Result<(), SamplerError> {
+/// Checks the parameters every sampler shares (see [`SamplerKind::check_size`]).
+fn check_common(sampler: SamplerKind, dim: usize, n: u64, max_n: u64) -> Result<(), SamplerError> {
     if n == 0 {
         return Err(SamplerError::ZeroSamples);
     }

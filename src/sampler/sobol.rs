@@ -1,6 +1,6 @@
 //! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
 
-use super::{Sampler, SamplerError, SamplerKind, check_common};
+use super::{Sampler, SamplerError, SamplerKind};
 use crate::hash::{owen_scramble_reversed, splitmix};
 use crate::stream::StreamKey;
 use std::borrow::Cow;
@@ -67,7 +67,7 @@ impl Sobol {
     /// [`SamplerError::DimensionTooLarge`] above [`Self::MAX_DIM`],
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
-        check_common(SamplerKind::Sobol, dim, n, Self::MAX_SAMPLES)?;
+        SamplerKind::Sobol.check_size(dim, n)?;
         Ok(Sobol {
             dim,
             n,

@@ -1,6 +1,6 @@
 //! Jittered (stratified) sampling on a regular grid.
 
-use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, check_common};
+use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind};
 use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
 
@@ -43,20 +43,11 @@ impl Stratified {
     /// # Errors
     /// [`SamplerError::NotAGridCount`] when `n` is not a `dim`-th power, and the shared checks.
     pub fn new(dim: usize, n: u64, seed: u64) -> Result<Self, SamplerError> {
-        check_common(SamplerKind::Stratified, dim, n, u64::MAX)?;
-        let m = integer_root(n, dim);
-        if checked_pow(m, dim) != Some(n) {
-            return Err(SamplerError::NotAGridCount {
-                samples: n,
-                dim,
-                below: checked_pow(m, dim),
-                above: m.checked_add(1).and_then(|next| checked_pow(next, dim)),
-            });
-        }
+        SamplerKind::Stratified.check_size(dim, n)?;
         Ok(Stratified {
             dim,
             n,
-            m,
+            m: integer_root(n, dim),
             key: StreamKey::new(seed).child(1).get(),
         })
     }
@@ -81,6 +72,21 @@ impl Stratified {
     pub fn cells_per_axis(&self) -> u64 {
         self.m
     }
+}
+
+/// Whether `n` (`≥ 1`) is `m^d` for a whole `m`, the grid of `d` (`≥ 1`) dimensions having
+/// `m` cells per axis.
+pub(super) fn check_grid(n: u64, dim: usize) -> Result<(), SamplerError> {
+    let m = integer_root(n, dim);
+    if checked_pow(m, dim) != Some(n) {
+        return Err(SamplerError::NotAGridCount {
+            samples: n,
+            dim,
+            below: checked_pow(m, dim),
+            above: m.checked_add(1).and_then(|next| checked_pow(next, dim)),
+        });
+    }
+    Ok(())
 }
 
 /// `m^d`, or `None` on overflow.

@@ -1,6 +1,6 @@
 //! Independent uniform points.
 
-use super::{Sampler, SamplerError, SamplerKind, check_common};
+use super::{Sampler, SamplerError, SamplerKind};
 use crate::hash::{GOLDEN_GAMMA, mix64, splitmix, splitmix_state, unit_f64};
 use crate::stream::StreamKey;
 
@@ -39,7 +39,7 @@ impl Uniform {
     /// # Errors
     /// [`SamplerError::ZeroSamples`] and [`SamplerError::ZeroDimension`].
     pub fn new(dim: usize, n: u64, seed: u64) -> Result<Self, SamplerError> {
-        check_common(SamplerKind::Uniform, dim, n, u64::MAX)?;
+        SamplerKind::Uniform.check_size(dim, n)?;
         Ok(Uniform {
             dim,
             n,

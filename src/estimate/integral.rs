@@ -44,7 +44,8 @@ impl Integral {
     /// The estimate from independent units: for [`Unit::Samples`] and [`Unit::Replicates`] the
     /// units' mean with its standard error and `units − 1` degrees of freedom; for
     /// [`Unit::Deterministic`] the mean alone (standard error NaN). `samples` is the number of
-    /// points per replicate.
+    /// points per replicate. The estimate's count, `samples × replicates − nonfinite`, saturates
+    /// rather than wraps for counts no run produces.
     pub fn from_units(
         units: MeanVar,
         unit: Unit,
@@ -52,7 +53,9 @@ impl Integral {
         replicates: u32,
         nonfinite: u64,
     ) -> Self {
-        let count = samples * u64::from(replicates) - nonfinite;
+        let count = samples
+            .saturating_mul(u64::from(replicates))
+            .saturating_sub(nonfinite);
         let estimate = match (unit, units.estimate()) {
             (Unit::Deterministic, _) | (_, None) => Estimate {
                 mean: units.mean().unwrap_or(f64::NAN),
@@ -103,7 +106,8 @@ impl Integral {
     /// on different machines): their units are merged with Chan's update.
     ///
     /// Returns `None` if the two are not of the same kind (unit, and points per replicate for
-    /// replicated designs).
+    /// replicated designs), or if the merged counts (samples, replicates, their product, or
+    /// the non-finite samples) would not fit their types.
     pub fn merge(&self, other: &Integral) -> Option<Integral> {
         if self.unit != other.unit
             || self.unit == Unit::Deterministic
@@ -113,16 +117,17 @@ impl Integral {
         }
         let units = self.units.merged(other.units);
         let (samples, replicates) = match self.unit {
-            Unit::Samples => (self.samples + other.samples, 1),
-            _ => (self.samples, self.replicates + other.replicates),
+            Unit::Samples => (self.samples.checked_add(other.samples)?, 1),
+            _ => (self.samples, self.replicates.checked_add(other.replicates)?),
         };
-        let merged = Integral::from_units(
-            units,
-            self.unit,
-            samples,
-            replicates,
-            self.nonfinite + other.nonfinite,
-        );
+        let nonfinite = self.nonfinite.checked_add(other.nonfinite)?;
+        if samples
+            .checked_mul(u64::from(replicates))
+            .is_none_or(|all| all < nonfinite)
+        {
+            return None;
+        }
+        let merged = Integral::from_units(units, self.unit, samples, replicates, nonfinite);
         // A collapse stays reported, with the within-design variance pooled over both runs
         // (a run without one lends the other's).
         let within = |i: &Integral| match i.degeneracy {

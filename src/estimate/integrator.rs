@@ -208,6 +208,26 @@ impl Integrator {
         }
     }
 
+    /// The replicate count a run uses, after the checks every run makes before it builds its
+    /// samplers: those of [`resolved_replicates`](Self::resolved_replicates), and at least two
+    /// samples where one iid replicate's own variance is the error estimate.
+    ///
+    /// # Errors
+    /// As for [`resolved_replicates`](Self::resolved_replicates); also
+    /// [`SamplerError::ZeroSamples`] and [`IntegrateError::TooFewSamples`] for fewer than two
+    /// samples of one randomized replicate.
+    pub fn checked_replicates(&self) -> Result<u32, IntegrateError> {
+        let replicates = self.resolved_replicates()?;
+        if replicates == 1 && self.randomized() && self.samples < 2 {
+            return Err(if self.samples == 0 {
+                SamplerError::ZeroSamples.into()
+            } else {
+                IntegrateError::TooFewSamples
+            });
+        }
+        Ok(replicates)
+    }
+
     /// `∫ f` over the support of `proposal`, by importance sampling `f(x)/p(x)`.
     ///
     /// With a [`BoxDomain`](super::BoxDomain) this is plain Monte Carlo on the box.
@@ -314,17 +334,10 @@ impl Integrator {
         &self,
         est: &(impl PointEstimator + ?Sized),
     ) -> Result<Vec<Integral>, IntegrateError> {
-        let replicates = self.resolved_replicates()?;
+        let replicates = self.checked_replicates()?;
         let n = self.samples;
         let dim = est.dim();
         let k = est.outputs();
-        if replicates == 1 && self.randomized() && n < 2 {
-            return Err(if n == 0 {
-                SamplerError::ZeroSamples.into()
-            } else {
-                IntegrateError::TooFewSamples
-            });
-        }
         let samplers = self.build_samplers(dim, replicates)?;
         // Replicates of an extensible design are checked for collapse against their first
         // quarter (see `Degeneracy`): the two ranges are evaluated apart and merged.

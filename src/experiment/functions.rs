@@ -83,6 +83,13 @@ impl Family {
         }
     }
 
+    /// Whether the function is infinite at the origin, where unscrambled Sobol and Halton
+    /// sequences start, so that only randomized designs integrate it (Keister's, through
+    /// `Φ⁻¹(0) = −∞`).
+    pub fn infinite_at_origin(self) -> bool {
+        self == Family::Keister
+    }
+
     /// The default `a` (per dimension) when none is given: moderately hard instances.
     pub fn default_a(self) -> f64 {
         match self {
@@ -335,6 +342,40 @@ impl TestFunction {
         }
     }
 
+    /// Bounds `[lo, hi]` of every finite value [`eval`](Self::eval) takes on `[0, 1)^d`, so
+    /// of every mean of such values (up to rounding): `[−1, 1]` for the oscillatory family,
+    /// `[0, Π aᵢ²]` for the product peak, `[0, 1]` for the corner peak, gaussian and continuous
+    /// families, `[0, exp(Σ max(aᵢcᵢ, 0))]` for the discontinuous one (`cᵢ` as in its integral),
+    /// `±π^{d/2}` for Keister's and `[0, Π aᵢ/√π]` for the ridge. Not tight in general; `hi`
+    /// may be infinite where the bound overflows.
+    ///
+    /// # Example
+    /// ```
+    /// use mcint::experiment::functions::{Family, TestFunction};
+    ///
+    /// let f = TestFunction::new(Family::ProductPeak, 2, &[2.0], &[0.5]).unwrap();
+    /// assert_eq!(f.range(), (0.0, 16.0));
+    /// assert!(f.eval(&[0.5, 0.5]) <= 16.0);
+    /// ```
+    pub fn range(&self) -> (f64, f64) {
+        let (a, u) = (&self.a, &self.u);
+        match self.family {
+            Family::Oscillatory => (-1.0, 1.0),
+            Family::ProductPeak => (0.0, a.iter().map(|a| a * a).product()),
+            Family::CornerPeak | Family::Gaussian | Family::Continuous => (0.0, 1.0),
+            Family::Discontinuous => {
+                let exponent: f64 = a
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &a)| (a * if i < 2 { u[i] } else { 1.0 }).max(0.0))
+                    .sum();
+                (0.0, exponent.exp())
+            }
+            Family::Keister => (-self.scale, self.scale),
+            Family::Ridge => (0.0, a.iter().map(|a| a / PI.sqrt()).product()),
+        }
+    }
+
     /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions,
     /// where the `2^d`-term alternating sum loses its precision.
     pub fn exact(&self) -> Option<f64> {
@@ -442,4 +483,56 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
         weights[i] = 2.0 / ((1.0 - x * x) * dp * dp);
     }
     (nodes, weights)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::{ONE_MINUS_EPSILON, Sampler, SamplerKind};
+
+    /// Every value of every family, at random points and at the corners of the cube, lies in
+    /// its `range` (up to rounding).
+    #[test]
+    fn ranges_bound_every_value() {
+        for family in Family::ALL {
+            for dim in [1, 2, 3] {
+                let spread = |lo: f64, step: f64| (0..dim).map(|j| lo + step * j as f64).collect();
+                let params: [(Vec<f64>, Vec<f64>); 5] = [
+                    (vec![], vec![]),
+                    (vec![20.0], vec![0.0]),
+                    (vec![3.0], vec![1.0]),
+                    (vec![-2.0], vec![0.7]),
+                    (spread(0.5, 3.0), spread(0.1, 0.4)),
+                ];
+                for (a, u) in &params {
+                    let Ok(f) = TestFunction::new(family, dim, a, u) else {
+                        continue;
+                    };
+                    let (lo, hi) = f.range();
+                    assert!(lo <= hi, "{family} {a:?} {u:?}");
+                    let slack = 1e-12 * lo.abs().max(hi.abs());
+                    let points = SamplerKind::Uniform.build(dim, 4096, 1).unwrap();
+                    let mut x = vec![0.0; dim];
+                    for i in 0..4096 {
+                        points.point(i, &mut x);
+                        if i < 1 << dim {
+                            // The corners, 0 and 1 − ε in each coordinate.
+                            for (j, x) in x.iter_mut().enumerate() {
+                                *x = if i >> j & 1 == 1 {
+                                    ONE_MINUS_EPSILON
+                                } else {
+                                    0.0
+                                };
+                            }
+                        }
+                        let v = f.eval(&x);
+                        assert!(
+                            !v.is_finite() || (lo - slack <= v && v <= hi + slack),
+                            "{family} {a:?} {u:?} at {x:?}: {v} outside [{lo}, {hi}]"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

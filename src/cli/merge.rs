@@ -3,7 +3,7 @@
 use super::CliResult;
 use super::args::JsonArg;
 use super::report::Report;
-use mcint::experiment::state::{IntegralState, merge};
+use mcint::experiment::state::{IntegralState, Merger, StateError};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -27,23 +27,28 @@ struct Merged {
 
 pub fn run(args: Args) -> CliResult {
     let start = Instant::now();
-    let states = args
-        .parts
-        .iter()
-        .map(|p| Ok((p.clone(), IntegralState::read(p)?)))
-        .collect::<Result<Vec<_>, mcint::experiment::state::StateError>>()?;
-    let merged = merge(&states)?;
-    let first = &states[0].1;
+    let [first_path, rest @ ..] = &args.parts[..] else {
+        return Err(StateError::TooFew.into());
+    };
+    // The first part is read and checked in full; every later one is checked against it as it
+    // is added, and only its evidence kept.
+    let first = IntegralState::read(first_path)?;
+    let mut merger = Merger::new(first_path.clone(), &first)?;
+    for path in rest {
+        merger.add(path.clone(), &IntegralState::parse(path)?)?;
+    }
+    let parts = merger.parts();
+    let merged = merger.finish()?;
     let report = Report::new(
         &merged.integral,
         first.problem.sampler.name(),
         first.seed,
-        first.exact,
+        merged.exact,
         super::seconds(start),
     );
     let out = Merged {
         report,
-        parts: states.len(),
+        parts,
         seeds: merged.seeds,
     };
     if args.output.json {

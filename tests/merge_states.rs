@@ -4,6 +4,8 @@
 //! the checks were added. Every refusal is exit status 2, nothing on standard output, and one
 //! `error:` line naming the part and what was wrong.
 
+#![cfg(feature = "cli")]
+
 mod common;
 
 use common::{mcint, one_line_error, stdout, temp_dir};

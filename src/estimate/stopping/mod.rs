@@ -228,15 +228,16 @@ pub enum StoppingError {
     },
     /// The `net` criterion keeps every value: the budget would not fit in memory.
     #[error(
-        "the net criterion keeps every value: {budget} evaluations of {outputs} output(s) need {gib:.1} GiB, above the limit of 1 GiB; lower the budget"
+        "the net criterion keeps every value: a budget of {budget} evaluations of {outputs} output(s) does not fit ({source}); lower the budget"
     )]
     Memory {
         /// The budget.
         budget: u64,
         /// The outputs.
         outputs: usize,
-        /// The memory needed, GiB.
-        gib: f64,
+        /// The memory check that failed.
+        #[source]
+        source: crate::memory::MemoryError,
     },
     /// The `net` criterion cannot leave non-finite values out (the net needs every point).
     #[error("the net criterion needs every value finite; it cannot count non-finite ones")]

@@ -23,7 +23,7 @@
 //! The points are Owen-scrambled by default, which keeps the net property; the proof is for
 //! linearly scrambled and digitally shifted nets, and QMCPy applies the rule to nested
 //! scrambles as here. The rule keeps every coefficient: `12` bytes per point and output, held
-//! within 1 GiB (the default budget is the largest power of two that fits).
+//! within the memory budget (the default budget is the largest power of two that fits 1 GiB).
 //!
 //! The rule needs only a transform in which the sample mean is coefficient 0 and a map of the
 //! rest; the lattice analogue (`CubQMCLatticeG`, the fast Fourier transform of a rank-1 lattice)
@@ -43,25 +43,28 @@ pub(super) const FIRST: u64 = 1 << 10;
 const LAG: u32 = 4;
 /// Bytes held per point and output: a coefficient and its map entry.
 const BYTES_PER_POINT: u64 = 12;
-/// The memory the coefficients may hold.
-const MEMORY: u64 = 1 << 30;
+/// The memory the coefficients may hold when no budget is given: the default budget is the
+/// largest power of two that fits it (a budget given explicitly is checked against the
+/// process's real memory budget instead, [`crate::memory::check`]).
+const DEFAULT_MEMORY: u64 = 1 << 30;
 
-/// The largest budget, a power of two, whose coefficients fit in memory for `outputs` outputs.
+/// The default budget, a power of two, whose coefficients fit [`DEFAULT_MEMORY`] for `outputs`
+/// outputs.
 pub(super) fn budget_limit(outputs: usize) -> u64 {
-    let most = MEMORY / (BYTES_PER_POINT * outputs.max(1) as u64);
+    let most = DEFAULT_MEMORY / (BYTES_PER_POINT * outputs.max(1) as u64);
     1u64 << most.max(1).ilog2()
 }
 
-/// The memory error for a budget above [`budget_limit`].
+/// Whether the coefficients of `budget` points and `outputs` outputs fit the memory budget.
 pub(super) fn check_budget(budget: u64, outputs: usize) -> Result<(), StoppingError> {
-    if budget > budget_limit(outputs) {
-        return Err(StoppingError::Memory {
+    let bytes = crate::memory::times(budget, BYTES_PER_POINT.saturating_mul(outputs as u64));
+    crate::memory::check("the net criterion's coefficients", bytes).map_err(|source| {
+        StoppingError::Memory {
             budget,
             outputs,
-            gib: (budget as f64) * (BYTES_PER_POINT * outputs as u64) as f64 / (1u64 << 30) as f64,
-        });
-    }
-    Ok(())
+            source,
+        }
+    })
 }
 
 /// `𝔉(m) = 5 · 2^−m`.

@@ -19,7 +19,10 @@
 use mcint::estimate::{Criterion, FnIntegrand, Integrator};
 use mcint::experiment::convergence::ConvergenceStudy;
 use mcint::plot::{LogLogSeries, log_log_plot};
-use mcint::sampler::{AnySampler, Design, Growth, Sampler, SamplerError, SamplerKind};
+use mcint::sampler::{
+    AnySampler, Design, DesignInfo, ErrorRate, Growth, Randomization, Sampler, SamplerError,
+    SamplerKind,
+};
 use mcint::stream::StreamKey;
 use std::sync::Arc;
 
@@ -89,8 +92,13 @@ impl Design for Kronecker {
         })))
     }
 
-    fn growth(&self) -> Growth {
-        Growth::Extensible
+    /// Replicated by its random shift, extensible (point `i` does not depend on `n`); its error
+    /// can fall faster than any power of `n` on smooth periodic integrands, so no rate marks a
+    /// collapse of its replicates.
+    fn info(&self, _dim: usize) -> DesignInfo {
+        DesignInfo::new(Randomization::Replicated)
+            .growth(Growth::Extensible)
+            .best_rate(ErrorRate::Any)
     }
 
     /// A lattice-like rule: `O(n^−1)` up to logarithms for smooth periodic-enough integrands.

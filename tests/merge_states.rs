@@ -218,7 +218,7 @@ fn edited_dimensions_are_refused() {
     let p = both("sobol", 30000, 30000);
     refused(
         &[&p[0], &p[1]],
-        &["dimension 30000", "sobol sampler's maximum of 21201"],
+        &["dimension 30000", "sobol design's maximum of 21201"],
     );
 }
 

@@ -179,7 +179,7 @@ fn limits_are_checked_up_front() {
             "--out",
             std::env::temp_dir().join("never.png").to_str().unwrap(),
         ],
-        &["8589934592 samples is beyond the sobol sampler's limit of 4294967296"],
+        &["8589934592 samples is beyond the sobol design's limit of 4294967296"],
     );
     refused(
         &[

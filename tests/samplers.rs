@@ -330,7 +330,7 @@ fn a_seed_means_the_same_points_in_every_release() {
 #[test]
 fn extensible_designs_keep_their_points_as_they_grow() {
     for kind in SamplerKind::ALL {
-        let extensible = kind.growth() == Growth::Extensible;
+        let extensible = kind.info(2).growth == Growth::Extensible;
         assert_eq!(
             extensible,
             !matches!(kind, SamplerKind::Stratified | SamplerKind::Lhs),

@@ -53,7 +53,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     }
     let cube = BoxDomain::unit(f.dim())?;
     let mut integrator = args.estimate.integrator()?;
-    if args.function.infinite_at_origin() && !integrator.design().randomized() {
+    if args.function.infinite_at_origin() && !integrator.design().info(1).randomized() {
         return Err("--scramble: keister maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton)".into());
     }
     if args.count_nonfinite {

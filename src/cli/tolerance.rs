@@ -115,6 +115,9 @@ impl StoppedReport {
         report.ci_low = Some(low);
         report.ci_high = Some(high);
         report.abs_error = report.exact.map(|x| (o.estimate - x).abs());
+        report
+            .warnings
+            .extend(r.warnings.iter().map(ToString::to_string));
         StoppedReport {
             report,
             criterion: r.criterion,

@@ -22,7 +22,7 @@ use super::evaluate::{Accumulated, CHUNK, evaluate_replicates};
 use super::integral::{Integral, Unit};
 use super::point_estimator::{PointEstimator, Weighted};
 use super::proposal::Proposal;
-use crate::sampler::{AnySampler, Design, Growth, SamplerError};
+use crate::sampler::{AnySampler, Design, ErrorRate, Growth, Randomization, SamplerError};
 use crate::stream::StreamKey;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -168,7 +168,7 @@ impl Integrator {
 
     /// Whether the design is random (so that replicates are independent draws).
     fn randomized(&self) -> bool {
-        self.design.randomized()
+        self.design.info(1).randomized()
     }
 
     /// The replicate count after defaults, checked against the design.
@@ -178,7 +178,7 @@ impl Integrator {
     /// than 2 for a randomized design other than iid, or more than 1 for a deterministic
     /// sequence.
     pub fn resolved_replicates(&self) -> Result<u32, IntegrateError> {
-        let iid = self.design.iid();
+        let iid = self.design.info(1).iid();
         let r = self.replicates.unwrap_or(if iid || !self.randomized() {
             1
         } else {
@@ -341,10 +341,12 @@ impl Integrator {
         let samplers = self.build_samplers(dim, replicates)?;
         // Replicates of an extensible design are checked for collapse against their first
         // quarter (see `Degeneracy`): the two ranges are evaluated apart and merged.
+        // Only a design with a known fastest rate can tell a collapse from fast convergence.
+        let info = self.design.info(dim);
         let checked = replicates >= 2
-            && self.randomized()
-            && !self.design.iid()
-            && self.design.growth() == Growth::Extensible;
+            && info.randomization == Randomization::Replicated
+            && info.growth == Growth::Extensible
+            && matches!(info.best_rate, ErrorRate::Rmse(_));
         let quarter = (n / 4) / CHUNK * CHUNK;
         if checked && quarter >= CHUNK {
             let prefix = evaluate_replicates(est, &samplers, 0, quarter, self.nonfinite)?;
@@ -387,6 +389,7 @@ impl Integrator {
             return Err(IntegrateError::NoFiniteSamples);
         }
         let unit = self.unit(replicates);
+        let info = self.design.info(dim);
         Ok((0..k)
             .map(|j| {
                 let units = match unit {
@@ -397,10 +400,9 @@ impl Integrator {
                     _ => per_replicate[0].acc[j],
                 };
                 let integral = Integral::from_units(units, unit, n, replicates, nonfinite);
-                let gain = self.design.variance_gain(dim);
                 match unit {
                     Unit::Replicates => {
-                        match degeneracy::check(per_replicate, n, prefix, j, gain) {
+                        match degeneracy::check(per_replicate, n, prefix, j, &info) {
                             Some(d) => integral.with_degeneracy(d),
                             None => integral,
                         }

@@ -25,6 +25,7 @@ mod point_estimator;
 mod product;
 mod proposal;
 mod stopping;
+mod warning;
 
 pub use antithetic::Antithetic;
 pub use control_variate::ControlVariate;
@@ -45,3 +46,4 @@ pub use stopping::{
     Bounded, Criterion, DEFAULT_MAX_SAMPLES, Step, Stop, StoppedIntegral, StoppingError,
     ToleranceRun,
 };
+pub use warning::Warning;

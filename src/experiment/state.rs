@@ -131,7 +131,7 @@ impl IntegralProblem {
         self.sampler
             .check_size(self.dim, 1)
             .map_err(InvalidState::Design)?;
-        if family.infinite_at_origin() && !design.randomized() {
+        if family.infinite_at_origin() && !design.info(1).randomized() {
             return Err(InvalidState::Unrandomized { family });
         }
         Ok(Resolved {

@@ -16,6 +16,133 @@ pub enum Growth {
     FixedSize,
 }
 
+/// Where a design's randomness comes from, and so where an error bar comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Randomization {
+    /// The same points for every seed (unscrambled sequences): no error bar.
+    Deterministic,
+    /// Independent points: one set's own variance is an honest error estimate.
+    Iid,
+    /// Dependent points, randomized as a whole (scrambled nets, shifted lattices, jittered
+    /// grids): independent replicates give the error bar.
+    Replicated,
+}
+
+/// The fastest the RMSE of a design's estimate can fall with its size `n`, for any integrand:
+/// what tells a collapse of its replicates (an error none of them saw) from fast convergence.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind", content = "exponent")]
+pub enum ErrorRate {
+    /// No bound is known: replicates are never judged collapsed by their rate.
+    NoneKnown,
+    /// `RMSE = O(n^−r)` at best (iid `r = ½`; scrambled nets on smooth integrands `r = 3/2`,
+    /// Owen 1997).
+    Rmse(f64),
+    /// Any rate: the error can fall faster than every power of `n` (rank-1 lattices on smooth
+    /// periodic integrands), so no rate marks a collapse.
+    Any,
+}
+
+/// What integrators need to know about a design in a given dimension, in one value.
+///
+/// ```
+/// use mcint::sampler::{Design, DesignInfo, ErrorRate, Growth, Randomization, SamplerKind};
+///
+/// let sobol = SamplerKind::Sobol.info(3);
+/// assert_eq!(sobol.randomization, Randomization::Replicated);
+/// assert_eq!(sobol.growth, Growth::Extensible);
+/// assert!(sobol.digital_net);
+/// assert_eq!(sobol.max_samples, 1 << 32);
+///
+/// // A design of your own says what it is with the builder methods:
+/// let lattice = DesignInfo::new(Randomization::Replicated)
+///     .growth(Growth::Extensible)
+///     .max_samples(1 << 20)
+///     .best_rate(ErrorRate::Any);
+/// assert_eq!(lattice.best_rate, ErrorRate::Any);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
+pub struct DesignInfo {
+    /// Where the randomness comes from.
+    pub randomization: Randomization,
+    /// How the points behave as the set grows.
+    pub growth: Growth,
+    /// Whether point `i` is the `i`-th point of a base-2 digital net in Gray-code order (as
+    /// Sobol's), so that the first `2^m` points form a net whose Walsh coefficients bound the
+    /// error (the `net` stopping criterion).
+    pub digital_net: bool,
+    /// The most points one set may hold: runs to a tolerance never ask for more.
+    pub max_samples: u64,
+    /// The fastest the RMSE can fall ([`ErrorRate`]).
+    pub best_rate: ErrorRate,
+    /// A bound `Γ` on the variance gain over iid sampling, `Var μ̂ ≤ Γ σ²/n` for every
+    /// square-integrable integrand, where one is known: the conservative interval of replicates
+    /// that collapsed ([`Degeneracy`](crate::estimate::Degeneracy)).
+    pub variance_gain: Option<f64>,
+}
+
+impl DesignInfo {
+    /// A design of `randomization`, fixed-size, not a digital net, of any size, no known rate or
+    /// variance gain: change what differs with the builder methods.
+    pub fn new(randomization: Randomization) -> Self {
+        DesignInfo {
+            randomization,
+            growth: Growth::FixedSize,
+            digital_net: false,
+            max_samples: u64::MAX,
+            best_rate: ErrorRate::NoneKnown,
+            variance_gain: None,
+        }
+    }
+
+    /// Sets how the points grow.
+    #[must_use]
+    pub fn growth(mut self, growth: Growth) -> Self {
+        self.growth = growth;
+        self
+    }
+
+    /// Marks the design as a base-2 digital net in Gray-code order.
+    #[must_use]
+    pub fn digital_net(mut self, yes: bool) -> Self {
+        self.digital_net = yes;
+        self
+    }
+
+    /// Sets the most points one set may hold.
+    #[must_use]
+    pub fn max_samples(mut self, max: u64) -> Self {
+        self.max_samples = max;
+        self
+    }
+
+    /// Sets the fastest rate of the RMSE.
+    #[must_use]
+    pub fn best_rate(mut self, rate: ErrorRate) -> Self {
+        self.best_rate = rate;
+        self
+    }
+
+    /// Sets the bound on the variance gain over iid sampling.
+    #[must_use]
+    pub fn variance_gain(mut self, gain: Option<f64>) -> Self {
+        self.variance_gain = gain;
+        self
+    }
+
+    /// Whether the points are random (replicates are independent draws).
+    pub fn randomized(&self) -> bool {
+        self.randomization != Randomization::Deterministic
+    }
+
+    /// Whether the points are iid.
+    pub fn iid(&self) -> bool {
+        self.randomization == Randomization::Iid
+    }
+}
+
 /// A way of building point sets: given a dimension, a size and a seed it yields a [`Sampler`]
 /// of that many points, and it says what integrators need to know about its randomness and its
 /// sizes. [`SamplerKind`] and [`Builtin`] are designs; so can be any type of yours, and then
@@ -30,7 +157,7 @@ pub enum Growth {
 /// # Example
 /// ```
 /// use mcint::estimate::{FnIntegrand, Integrator};
-/// use mcint::sampler::{AnySampler, Design, Growth, Sampler, SamplerError};
+/// use mcint::sampler::{AnySampler, Design, DesignInfo, Growth, Randomization, Sampler, SamplerError};
 /// use std::sync::Arc;
 ///
 /// /// n points on the diagonal of the unit square, shifted by a seeded offset (a toy design).
@@ -56,7 +183,9 @@ pub enum Growth {
 ///         let shift = (seed >> 11) as f64 / (1u64 << 53) as f64;
 ///         Ok(AnySampler::Custom(Arc::new(DiagonalPoints { n, shift })))
 ///     }
-///     fn growth(&self) -> Growth { Growth::FixedSize }
+///     fn info(&self, _dim: usize) -> DesignInfo {
+///         DesignInfo::new(Randomization::Replicated).growth(Growth::FixedSize)
+///     }
 /// }
 ///
 /// // ∫∫ (x + y)/2 = 1/2: an n-point shifted lattice on the diagonal errs by at most 1/(2n), and
@@ -76,22 +205,11 @@ pub trait Design: Send + Sync + fmt::Debug {
     /// [`SamplerError`] for a dimension or size the design cannot build.
     fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError>;
 
-    /// Whether the points are random, so that independent seeds give independent
-    /// randomizations and replicates give error bars (default `true`; `false` for deterministic
-    /// sequences, which get no error bar).
-    fn randomized(&self) -> bool {
-        true
-    }
-
-    /// Whether the points are independent of each other (iid), so that one set's own variance
-    /// is an honest error estimate (default `false`: replicate it).
-    fn iid(&self) -> bool {
-        false
-    }
-
-    /// How the points behave as the set grows (default [`Growth::FixedSize`]).
-    fn growth(&self) -> Growth {
-        Growth::FixedSize
+    /// What the design is in `dim` dimensions ([`DesignInfo`]); the default is a replicated,
+    /// fixed-size design of any size with no known rate.
+    fn info(&self, dim: usize) -> DesignInfo {
+        let _ = dim;
+        DesignInfo::new(Randomization::Replicated)
     }
 
     /// The largest size not above `n` the design can build in `dim` dimensions (default `n`;
@@ -106,22 +224,6 @@ pub trait Design: Send + Sync + fmt::Debug {
     fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
         let _ = dim;
         Some(n)
-    }
-
-    /// Whether point `i` is the `i`-th point of a base-2 digital net in Gray-code order (as
-    /// Sobol's), so that the first `2^m` points form a net whose Walsh coefficients bound the
-    /// error (the `net` stopping criterion); default `false`.
-    fn digital_net(&self) -> bool {
-        false
-    }
-
-    /// A bound `Γ` on the variance gain over iid sampling, `Var μ̂ ≤ Γ σ²/n` for every
-    /// square-integrable integrand, in `dim` dimensions, where one is known (default `None`).
-    /// Used for the conservative interval of replicates that collapsed
-    /// ([`Degeneracy`](crate::estimate::Degeneracy)).
-    fn variance_gain(&self, dim: usize) -> Option<f64> {
-        let _ = dim;
-        None
     }
 
     /// The RMSE rate `b` in `RMSE ∝ n^b` theory predicts in `dim` dimensions, for smooth
@@ -139,26 +241,14 @@ impl<D: Design + ?Sized> Design for Arc<D> {
     fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
         (**self).build(dim, n, seed)
     }
-    fn randomized(&self) -> bool {
-        (**self).randomized()
-    }
-    fn iid(&self) -> bool {
-        (**self).iid()
-    }
-    fn growth(&self) -> Growth {
-        (**self).growth()
+    fn info(&self, dim: usize) -> DesignInfo {
+        (**self).info(dim)
     }
     fn size_at_most(&self, n: u64, dim: usize) -> u64 {
         (**self).size_at_most(n, dim)
     }
     fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
         (**self).size_at_least(n, dim)
-    }
-    fn digital_net(&self) -> bool {
-        (**self).digital_net()
-    }
-    fn variance_gain(&self, dim: usize) -> Option<f64> {
-        (**self).variance_gain(dim)
     }
     fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
         (**self).theory_slope(dim, smooth)
@@ -173,7 +263,7 @@ impl<D: Design + ?Sized> Design for Arc<D> {
 /// use mcint::sampler::{Builtin, Design, SamplerKind, Scramble};
 ///
 /// let plain = SamplerKind::Sobol.scrambled(Scramble::None);
-/// assert!(!plain.randomized());
+/// assert!(!plain.info(2).randomized());
 /// assert_eq!(plain.label(), "sobol");
 /// assert!(Builtin::new(SamplerKind::Lhs, Some(Scramble::Owen)).is_err());
 /// ```
@@ -213,6 +303,23 @@ impl From<SamplerKind> for Builtin {
     }
 }
 
+impl Builtin {
+    /// Owen-scrambled Sobol points in one or two dimensions are a scrambled `(0, m, s)`-net in
+    /// base 2, with `Γ ≤ 2^t ((b + 1)/(b − 1))^(s−1) = 3^(s−1)` (Owen 1998, "Scrambling Sobol'
+    /// and Niederreiter–Xing points"); iid points have `Γ = 1`, jittered grids `Γ ≤ 1`
+    /// (proportional stratification) and Latin hypercubes `Γ ≤ n/(n − 1) ≤ 2` (Owen 1997).
+    fn variance_gain(&self, dim: usize, randomization: Randomization) -> Option<f64> {
+        match (self.kind, randomization) {
+            (SamplerKind::Sobol, Randomization::Replicated) if dim <= 2 => {
+                Some(3f64.powi(dim as i32 - 1))
+            }
+            (SamplerKind::Uniform | SamplerKind::Stratified, _) => Some(1.0),
+            (SamplerKind::Lhs, _) => Some(2.0),
+            _ => None,
+        }
+    }
+}
+
 impl Design for Builtin {
     fn label(&self) -> String {
         self.kind.name().to_owned()
@@ -222,19 +329,30 @@ impl Design for Builtin {
         self.kind.build_scrambled(dim, n, seed, self.scramble)
     }
 
-    fn randomized(&self) -> bool {
-        self.scramble != Some(Scramble::None)
-    }
-
-    fn iid(&self) -> bool {
-        self.kind == SamplerKind::Uniform
-    }
-
-    fn growth(&self) -> Growth {
-        match self.kind {
+    /// Uniform points are iid, unscrambled sequences deterministic, the rest replicated;
+    /// uniform, Sobol and Halton points extend. The fastest RMSE of the randomized designs is
+    /// taken as `n^−3/2` (scrambled nets on smooth integrands, Owen 1997; jittered grids reach
+    /// `n^−1/2−1/d`, Latin hypercubes `n^−3/2` on additive integrands), of iid points `n^−1/2`.
+    fn info(&self, dim: usize) -> DesignInfo {
+        let randomization = match (self.kind, self.scramble) {
+            (SamplerKind::Uniform, _) => Randomization::Iid,
+            (_, Some(Scramble::None)) => Randomization::Deterministic,
+            _ => Randomization::Replicated,
+        };
+        let growth = match self.kind {
             SamplerKind::Uniform | SamplerKind::Sobol | SamplerKind::Halton => Growth::Extensible,
             SamplerKind::Stratified | SamplerKind::Lhs => Growth::FixedSize,
-        }
+        };
+        let best_rate = match randomization {
+            Randomization::Iid => ErrorRate::Rmse(0.5),
+            _ => ErrorRate::Rmse(1.5),
+        };
+        DesignInfo::new(randomization)
+            .growth(growth)
+            .digital_net(self.kind == SamplerKind::Sobol)
+            .max_samples(self.kind.max_samples())
+            .best_rate(best_rate)
+            .variance_gain(self.variance_gain(dim, randomization))
     }
 
     fn size_at_most(&self, n: u64, dim: usize) -> u64 {
@@ -250,23 +368,6 @@ impl Design for Builtin {
             Stratified::grid_count_at_least(n, dim)
         } else {
             Some(n)
-        }
-    }
-
-    fn digital_net(&self) -> bool {
-        self.kind == SamplerKind::Sobol
-    }
-
-    /// Owen-scrambled Sobol points in one or two dimensions are a scrambled `(0, m, s)`-net in
-    /// base 2, with `Γ ≤ 2^t ((b + 1)/(b − 1))^(s−1) = 3^(s−1)` (Owen 1998, "Scrambling Sobol'
-    /// and Niederreiter–Xing points"); iid points have `Γ = 1`, jittered grids `Γ ≤ 1`
-    /// (proportional stratification) and Latin hypercubes `Γ ≤ n/(n − 1) ≤ 2` (Owen 1997).
-    fn variance_gain(&self, dim: usize) -> Option<f64> {
-        match (self.kind, self.randomized()) {
-            (SamplerKind::Sobol, true) if dim <= 2 => Some(3f64.powi(dim as i32 - 1)),
-            (SamplerKind::Uniform | SamplerKind::Stratified, _) => Some(1.0),
-            (SamplerKind::Lhs, _) => Some(2.0),
-            _ => None,
         }
     }
 
@@ -289,26 +390,14 @@ impl Design for SamplerKind {
     fn build(&self, dim: usize, n: u64, seed: u64) -> Result<AnySampler, SamplerError> {
         Builtin::from(*self).build(dim, n, seed)
     }
-    fn randomized(&self) -> bool {
-        Builtin::from(*self).randomized()
-    }
-    fn iid(&self) -> bool {
-        Builtin::from(*self).iid()
-    }
-    fn growth(&self) -> Growth {
-        Builtin::from(*self).growth()
+    fn info(&self, dim: usize) -> DesignInfo {
+        Builtin::from(*self).info(dim)
     }
     fn size_at_most(&self, n: u64, dim: usize) -> u64 {
         Builtin::from(*self).size_at_most(n, dim)
     }
     fn size_at_least(&self, n: u64, dim: usize) -> Option<u64> {
         Builtin::from(*self).size_at_least(n, dim)
-    }
-    fn digital_net(&self) -> bool {
-        Builtin::from(*self).digital_net()
-    }
-    fn variance_gain(&self, dim: usize) -> Option<f64> {
-        Builtin::from(*self).variance_gain(dim)
     }
     fn theory_slope(&self, dim: usize, smooth: bool) -> Option<f64> {
         Builtin::from(*self).theory_slope(dim, smooth)

@@ -11,20 +11,20 @@ pub enum SamplerError {
     ZeroSamples,
     /// `d = 0`: points need at least one coordinate.
     ZeroDimension,
-    /// The dimension is above what the sampler supports.
+    /// The dimension is above what the design supports (any design may report it).
     DimensionTooLarge {
-        /// The sampler asked for.
-        sampler: SamplerKind,
+        /// The design's label.
+        design: String,
         /// The dimension asked for.
         dim: usize,
         /// The largest supported dimension.
         max: usize,
     },
-    /// More points than the sampler can produce distinct (a sequence's period, or the 32-bit
-    /// index range of a permutation).
+    /// More points than the design can produce distinct (a sequence's period, the 32-bit index
+    /// range of a permutation, a user design's own limit: any design may report it).
     TooManySamples {
-        /// The sampler asked for.
-        sampler: SamplerKind,
+        /// The design's label.
+        design: String,
         /// The number of points asked for.
         samples: u64,
         /// The largest supported number of points.
@@ -60,17 +60,17 @@ impl fmt::Display for SamplerError {
         match self {
             SamplerError::ZeroSamples => f.write_str("the number of samples must be at least 1"),
             SamplerError::ZeroDimension => f.write_str("the dimension must be at least 1"),
-            SamplerError::DimensionTooLarge { sampler, dim, max } => write!(
+            SamplerError::DimensionTooLarge { design, dim, max } => write!(
                 f,
-                "dimension {dim} is above the {sampler} sampler's maximum of {max}"
+                "dimension {dim} is above the {design} design's maximum of {max}"
             ),
             SamplerError::TooManySamples {
-                sampler,
+                design,
                 samples,
                 max,
             } => write!(
                 f,
-                "{samples} samples is beyond the {sampler} sampler's limit of {max}"
+                "{samples} samples is beyond the {design} design's limit of {max}"
             ),
             SamplerError::NotAGridCount {
                 samples,

@@ -41,7 +41,7 @@ mod sobol;
 mod stratified;
 mod uniform;
 
-pub use design::{Builtin, Design, Growth};
+pub use design::{Builtin, Design, DesignInfo, ErrorRate, Growth, Randomization};
 pub use error::SamplerError;
 
 use crate::name::UnknownName;
@@ -209,17 +209,21 @@ impl SamplerKind {
     /// assert!(SamplerKind::Stratified.check_size(2, 1000).is_err());
     /// ```
     pub fn check_size(self, dim: usize, n: u64) -> Result<(), SamplerError> {
-        let max_n = match self {
-            SamplerKind::Uniform | SamplerKind::Stratified => u64::MAX,
-            SamplerKind::Lhs => LatinHypercube::MAX_SAMPLES,
-            SamplerKind::Sobol => Sobol::MAX_SAMPLES,
-            SamplerKind::Halton => Halton::MAX_SAMPLES,
-        };
-        check_common(self, dim, n, max_n)?;
+        check_common(self, dim, n, self.max_samples())?;
         if self == SamplerKind::Stratified {
             stratified::check_grid(n, dim)?;
         }
         Ok(())
+    }
+
+    /// The most points one set of this sampler may hold.
+    pub fn max_samples(self) -> u64 {
+        match self {
+            SamplerKind::Uniform | SamplerKind::Stratified => u64::MAX,
+            SamplerKind::Lhs => LatinHypercube::MAX_SAMPLES,
+            SamplerKind::Sobol => Sobol::MAX_SAMPLES,
+            SamplerKind::Halton => Halton::MAX_SAMPLES,
+        }
     }
 
     /// Builds this sampler with its default randomization: `n` points in `dim` dimensions,
@@ -367,14 +371,14 @@ fn check_common(sampler: SamplerKind, dim: usize, n: u64, max_n: u64) -> Result<
     }
     if dim > sampler.max_dim() {
         return Err(SamplerError::DimensionTooLarge {
-            sampler,
+            design: sampler.name().to_owned(),
             dim,
             max: sampler.max_dim(),
         });
     }
     if n > max_n {
         return Err(SamplerError::TooManySamples {
-            sampler,
+            design: sampler.name().to_owned(),
             samples: n,
             max: max_n,
         });

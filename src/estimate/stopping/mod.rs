@@ -43,6 +43,7 @@ use super::integral::Integral;
 use super::integrator::{Integrator, NonFinitePolicy};
 use super::point_estimator::{PointEstimator, Weighted};
 use super::proposal::Proposal;
+use super::warning::Warning;
 use crate::name::UnknownName;
 use crate::sampler::{AnySampler, Design};
 use serde::{Deserialize, Serialize};
@@ -85,9 +86,10 @@ impl Criterion {
     /// The criterion a design gets when none is asked for: `net` for digital nets, `clt` for
     /// iid points, `replicates` for the other randomized designs.
     pub fn default_for(design: &dyn Design) -> Criterion {
-        if design.digital_net() {
+        let info = design.info(1);
+        if info.digital_net {
             Criterion::Net
-        } else if design.iid() {
+        } else if info.iid() {
             Criterion::Clt
         } else {
             Criterion::Replicates
@@ -184,6 +186,9 @@ pub struct StoppedIntegral {
     pub outputs: Vec<Bounded>,
     /// The steps taken.
     pub steps: Vec<Step>,
+    /// What the result should be read with ([`Warning::DesignLimit`] when the design's size,
+    /// not the budget, ended the run).
+    pub warnings: Vec<Warning>,
 }
 
 /// Why a run to a tolerance cannot start.
@@ -377,10 +382,11 @@ impl ToleranceRun {
         }
         let criterion = self.resolved_criterion();
         let design = self.integrator.design();
+        let info = design.info(dim);
         let needs = match criterion {
-            Criterion::Clt | Criterion::Guaranteed if !design.iid() => Some("iid points"),
-            Criterion::Replicates if !design.randomized() => Some("a randomized design"),
-            Criterion::Net if !design.digital_net() => Some("a base-2 digital net (sobol)"),
+            Criterion::Clt | Criterion::Guaranteed if !info.iid() => Some("iid points"),
+            Criterion::Replicates if !info.randomized() => Some("a randomized design"),
+            Criterion::Net if !info.digital_net => Some("a base-2 digital net (sobol)"),
             _ => None,
         };
         if let Some(needs) = needs {
@@ -425,10 +431,18 @@ impl ToleranceRun {
         est: &(impl PointEstimator + ?Sized),
     ) -> Result<StoppedIntegral, IntegrateError> {
         let criterion = self.check(est.dim(), est.outputs())?;
+        let budget = self.budget(criterion, est.outputs());
+        // No step asks the design for more points per set than it can build.
+        let sets = match criterion {
+            Criterion::Replicates => u64::from(self.integrator.resolved_replicates()?),
+            _ => 1,
+        };
+        let design_limit = self.integrator.design().info(est.dim()).max_samples;
+        let max_samples = budget.min(design_limit.saturating_mul(sets));
         let context = Context {
             integrator: &self.integrator,
             tolerance: self.tolerance,
-            max_samples: self.budget(criterion, est.outputs()),
+            max_samples,
             alpha: self.alpha,
         };
         let mut r = match criterion {
@@ -438,6 +452,12 @@ impl ToleranceRun {
             Criterion::Net => net::run(&context, est)?,
         };
         r.confidence = 1.0 - self.alpha;
+        if r.stopped == Stop::BudgetExhausted && max_samples < budget {
+            r.warnings.push(Warning::DesignLimit {
+                design: self.integrator.design().label(),
+                max_samples: design_limit,
+            });
+        }
         Ok(r)
     }
 
@@ -559,6 +579,7 @@ impl StoppedIntegral {
             confidence: 0.0,
             outputs: Vec::new(),
             steps: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 }

@@ -27,7 +27,7 @@ pub(super) fn run(
     let k = est.outputs();
     let replicates = cx.integrator.resolved_replicates()?;
     let r_u64 = u64::from(replicates);
-    let extensible = design.growth() == Growth::Extensible;
+    let extensible = design.info(dim).growth == Growth::Extensible;
     let mut n = design.size_at_least(FIRST, dim).unwrap_or(u64::MAX);
     let capacity = if extensible {
         cx.max_samples / r_u64

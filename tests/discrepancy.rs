@@ -1,7 +1,7 @@
 //! Discrepancies against scipy.stats.qmc.discrepancy (scipy 1.17.1), to 1e-12.
 
 use mcint::discrepancy::{DiscrepancyError, DiscrepancyKind, discrepancy};
-use mcint::sampler::{Sampler, Sobol};
+use mcint::sampler::{Sampler, Scramble, Sobol};
 
 /// Six arbitrary points in [0, 1]³.
 const POINTS: [f64; 18] = [
@@ -35,7 +35,7 @@ fn arbitrary_points_match_scipy() {
 fn sobol_points_match_scipy() {
     // qmc.discrepancy(qmc.Sobol(d=5, scramble=False).random(16), method=…)
     use DiscrepancyKind::*;
-    let s = Sobol::new(5, 16, 0, false).unwrap();
+    let s = Sobol::new(5, 16, 0, Scramble::None).unwrap();
     let mut pts = [0.0; 80];
     s.fill(0, &mut pts);
     check(

@@ -76,7 +76,7 @@ const SCIPY_HALTON_D3: [f64; 24] = [
 
 #[test]
 fn unscrambled_sobol_equals_scipy() {
-    let s = Sobol::new(5, 2048, 0, false).unwrap();
+    let s = Sobol::new(5, 2048, 0, Scramble::None).unwrap();
     let mut head = [0.0; 80];
     s.fill(0, &mut head);
     assert_eq!(head, SCIPY_SOBOL_D5);
@@ -89,7 +89,7 @@ fn unscrambled_sobol_equals_scipy() {
 fn unscrambled_sobol_in_high_dimensions_equals_scipy() {
     // scipy: Sobol(d=1111, scramble=False), fast_forward(77), coordinates 100, 999, 1000, 1110
     // (the last two come from the 21201-dimension table).
-    let s = Sobol::new(1111, 128, 0, false).unwrap();
+    let s = Sobol::new(1111, 128, 0, Scramble::None).unwrap();
     let mut p = vec![0.0; 1111];
     s.point(77, &mut p);
     assert_eq!(
@@ -100,7 +100,7 @@ fn unscrambled_sobol_in_high_dimensions_equals_scipy() {
 
 #[test]
 fn unscrambled_halton_equals_scipy() {
-    let s = Halton::new(3, 8, 0, false).unwrap();
+    let s = Halton::new(3, 8, 0, Scramble::None).unwrap();
     let mut pts = [0.0; 24];
     s.fill(0, &mut pts);
     for (k, (a, b)) in pts.iter().zip(SCIPY_HALTON_D3).enumerate() {
@@ -155,7 +155,7 @@ fn lhs_puts_one_point_in_every_interval_of_every_dimension() {
 #[test]
 fn scrambled_sobol_keeps_the_net_property() {
     for seed in [0u64, 1, 2] {
-        let s = Sobol::new(4, 1 << 10, seed, true).unwrap();
+        let s = Sobol::new(4, 1 << 10, seed, Scramble::Owen).unwrap();
         let pts = all_points(&AnySampler::Sobol(s));
         for m in 0..=10u32 {
             let count = 1usize << m;
@@ -174,7 +174,7 @@ fn scrambled_sobol_keeps_the_net_property() {
 
 #[test]
 fn scrambled_halton_keeps_one_point_per_interval() {
-    let s = Halton::new(3, 125, 4, true).unwrap();
+    let s = Halton::new(3, 125, 4, Scramble::Permute).unwrap();
     let pts = all_points(&AnySampler::Halton(s));
     for (j, b) in [2u64, 3, 5].into_iter().enumerate() {
         // The first b^k points occupy the b^k intervals of width b^-k once each.
@@ -377,7 +377,7 @@ fn randomized_halton_points_are_uniform_over_seeds() {
 
 #[test]
 fn sobol_supports_21201_dimensions() {
-    let s = Sobol::new(21201, 4, 1, true).unwrap();
+    let s = Sobol::new(21201, 4, 1, Scramble::Owen).unwrap();
     let mut p = vec![0.0; 21201];
     s.point(3, &mut p);
     assert!(p.iter().all(|x| (0.0..1.0).contains(x)));
@@ -385,7 +385,7 @@ fn sobol_supports_21201_dimensions() {
 
 #[test]
 fn halton_supports_1000_dimensions() {
-    let s = Halton::new(1000, 64, 1, true).unwrap();
+    let s = Halton::new(1000, 64, 1, Scramble::Permute).unwrap();
     assert_eq!(s.bases().last(), Some(7919));
     let pts = all_points(&AnySampler::Halton(s));
     assert!(pts.iter().all(|x| (0.0..1.0).contains(x)));
@@ -399,7 +399,7 @@ fn bad_input_is_a_typed_error() {
         assert_eq!(kind.build(0, 4, 0).unwrap_err(), ZeroDimension, "{kind}");
     }
     assert!(matches!(
-        Sobol::new(21202, 4, 0, true),
+        Sobol::new(21202, 4, 0, Scramble::Owen),
         Err(DimensionTooLarge {
             dim: 21202,
             max: 21201,
@@ -407,7 +407,7 @@ fn bad_input_is_a_typed_error() {
         })
     ));
     assert!(matches!(
-        Halton::new(1001, 4, 0, true),
+        Halton::new(1001, 4, 0, Scramble::Permute),
         Err(DimensionTooLarge {
             dim: 1001,
             max: 1000,
@@ -415,14 +415,14 @@ fn bad_input_is_a_typed_error() {
         })
     ));
     assert!(matches!(
-        Sobol::new(2, (1 << 32) + 1, 0, true),
+        Sobol::new(2, (1 << 32) + 1, 0, Scramble::Owen),
         Err(TooManySamples {
             max: 4294967296,
             ..
         })
     ));
     assert!(matches!(
-        Halton::new(2, 1 << 33, 0, true),
+        Halton::new(2, 1 << 33, 0, Scramble::Permute),
         Err(TooManySamples { .. })
     ));
     assert!(matches!(

@@ -1,6 +1,6 @@
 //! The Halton sequence, optionally scrambled by random digit permutations.
 
-use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind};
+use super::{ONE_MINUS_EPSILON, Sampler, SamplerError, SamplerKind, Scramble};
 use crate::hash::splitmix;
 use crate::stream::StreamKey;
 
@@ -41,9 +41,9 @@ use crate::stream::StreamKey;
 ///
 /// # Example
 /// ```
-/// use mcint::sampler::{Halton, Sampler};
+/// use mcint::sampler::{Halton, Sampler, Scramble};
 ///
-/// let s = Halton::new(2, 4, 0, false).unwrap();
+/// let s = Halton::new(2, 4, 0, Scramble::None).unwrap();
 /// let mut p = [0.0; 2];
 /// s.point(3, &mut p);
 /// assert_eq!(p, [0.75, 1.0 / 9.0]);
@@ -122,12 +122,23 @@ impl Halton {
     pub const MAX_SAMPLES: u64 = 1 << 32;
 
     /// The first `n` points of the `dim`-dimensional Halton sequence, digit-scrambled with
-    /// `seed` when `scramble` is true (the seed is unused otherwise).
+    /// `seed` for [`Scramble::Permute`] (the seed is unused for [`Scramble::None`]).
     ///
     /// # Errors
+    /// [`SamplerError::ScrambleUnsupported`] for [`Scramble::Owen`],
     /// [`SamplerError::DimensionTooLarge`] above [`Self::MAX_DIM`],
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
-    pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
+    pub fn new(dim: usize, n: u64, seed: u64, scramble: Scramble) -> Result<Self, SamplerError> {
+        let scramble = match scramble {
+            Scramble::None => false,
+            Scramble::Permute => true,
+            s => {
+                return Err(SamplerError::ScrambleUnsupported {
+                    sampler: SamplerKind::Halton,
+                    scramble: s,
+                });
+            }
+        };
         SamplerKind::Halton.check_size(dim, n)?;
         let digits_below = |bound: u64, base: u64| {
             let (mut digits, mut power) = (1, base);

@@ -275,10 +275,10 @@ impl SamplerKind {
             }
             (SamplerKind::Lhs, None) => AnySampler::Lhs(LatinHypercube::new(dim, n, seed)?),
             (SamplerKind::Sobol, Some(s @ (Scramble::None | Scramble::Owen))) => {
-                AnySampler::Sobol(Sobol::new(dim, n, seed, s == Scramble::Owen)?)
+                AnySampler::Sobol(Sobol::new(dim, n, seed, s)?)
             }
             (SamplerKind::Halton, Some(s @ (Scramble::None | Scramble::Permute))) => {
-                AnySampler::Halton(Halton::new(dim, n, seed, s == Scramble::Permute)?)
+                AnySampler::Halton(Halton::new(dim, n, seed, s)?)
             }
             (_, Some(s)) => return Err(unsupported(s)),
             (_, None) => return Err(SamplerError::ScrambleRequired { sampler: self }),

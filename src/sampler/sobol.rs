@@ -1,6 +1,6 @@
 //! The Sobol sequence with Joe–Kuo direction numbers, optionally Owen-scrambled.
 
-use super::{Sampler, SamplerError, SamplerKind};
+use super::{Sampler, SamplerError, SamplerKind, Scramble};
 use crate::hash::{owen_scramble_reversed, splitmix};
 use crate::stream::StreamKey;
 use std::borrow::Cow;
@@ -36,9 +36,9 @@ const INV_2_32: f64 = 1.0 / 4_294_967_296.0;
 ///
 /// # Example
 /// ```
-/// use mcint::sampler::{Sampler, Sobol};
+/// use mcint::sampler::{Sampler, Scramble, Sobol};
 ///
-/// let s = Sobol::new(2, 4, 0, false).unwrap();
+/// let s = Sobol::new(2, 4, 0, Scramble::None).unwrap();
 /// let mut pts = [0.0; 8];
 /// s.fill(0, &mut pts);
 /// assert_eq!(pts, [0.0, 0.0, 0.5, 0.5, 0.75, 0.25, 0.25, 0.75]);
@@ -61,12 +61,23 @@ impl Sobol {
     pub const MAX_SAMPLES: u64 = 1 << 32;
 
     /// The first `n` points of the `dim`-dimensional Sobol sequence, Owen-scrambled with `seed`
-    /// when `scramble` is true (the seed is unused otherwise).
+    /// for [`Scramble::Owen`] (the seed is unused for [`Scramble::None`]).
     ///
     /// # Errors
+    /// [`SamplerError::ScrambleUnsupported`] for [`Scramble::Permute`],
     /// [`SamplerError::DimensionTooLarge`] above [`Self::MAX_DIM`],
     /// [`SamplerError::TooManySamples`] above [`Self::MAX_SAMPLES`], and the shared checks.
-    pub fn new(dim: usize, n: u64, seed: u64, scramble: bool) -> Result<Self, SamplerError> {
+    pub fn new(dim: usize, n: u64, seed: u64, scramble: Scramble) -> Result<Self, SamplerError> {
+        let scramble = match scramble {
+            Scramble::None => false,
+            Scramble::Owen => true,
+            s => {
+                return Err(SamplerError::ScrambleUnsupported {
+                    sampler: SamplerKind::Sobol,
+                    scramble: s,
+                });
+            }
+        };
         SamplerKind::Sobol.check_size(dim, n)?;
         Ok(Sobol {
             dim,

@@ -1,6 +1,7 @@
 //! The layers import only downward, and the import graph has no cycle: every module of the
 //! library may name (`crate::module`) only modules before it in [`ORDER`]. The command line
-//! (`src/cli`, `src/main.rs`) is a separate crate on top that uses `mcint::` alone.
+//! (`src/cli`, `src/main.rs`) is a separate crate on top that uses `mcint::` alone (the
+//! compiler sees to that); the library uses none of the crates only the command line needs.
 
 use std::path::Path;
 
@@ -101,13 +102,28 @@ fn every_module_imports_only_the_layers_below_it() {
     }
 }
 
+/// The command line is a separate crate (`src/main.rs`, `src/cli`): the compiler already keeps
+/// it to the library's public interface. What can go wrong is the other way: the library taking
+/// up a crate that only the command line may use, which would put it back in the core's
+/// dependency tree. No library module names one.
 #[test]
-fn the_command_line_uses_only_the_library_interface() {
-    let cli = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/cli");
-    for (path, text) in sources(&cli) {
-        assert!(
-            named_modules(&text).is_empty(),
-            "{path} reaches into the library's internals"
-        );
+fn the_library_uses_no_command_line_crate() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut violations = Vec::new();
+    for module in ORDER {
+        let dir = src.join(module);
+        let files = if dir.is_dir() {
+            sources(&dir)
+        } else {
+            sources(&src.join(format!("{module}.rs")))
+        };
+        for (path, text) in files {
+            for krate in ["clap::", "indicatif::", "csv::", "ctrlc::"] {
+                if text.contains(krate) {
+                    violations.push(format!("{path} uses {krate}"));
+                }
+            }
+        }
     }
+    assert!(violations.is_empty(), "{}", violations.join("\n"));
 }

@@ -669,13 +669,6 @@ fn text_output_keeps_its_digits_and_its_place() {
     assert!(o.status.success() && o.stderr.is_empty(), "{o:?}");
 }
 
-/// The reference data the tests rely on is in the repository.
-#[test]
-fn reference_data_lives_in_the_repository() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    assert!(root.join("docs/reference/cornell-box.md").exists());
-}
-
 /// Keister's integrand maps `x` to `Φ⁻¹(x)`, `−∞` at the origin where unscrambled sequences
 /// start: refused before any work, naming the option; scrambled points never reach 0.
 #[test]

@@ -327,19 +327,66 @@ fn light_does_not_leak_into_a_closed_box() {
     }
 }
 
+/// Mitsuba's mean pixel of the reference Cornell box, read from
+/// `docs/reference/cornell-box.md` (the figure after "approximately").
+fn mitsuba_cornell_mean() -> DVec3 {
+    let doc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/cornell-box.md"),
+    )
+    .unwrap();
+    let text = doc
+        .split("approximately (")
+        .nth(1)
+        .expect("the reference figure");
+    let v: Vec<f64> = text[..text.find(')').unwrap()]
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    DVec3::new(v[0], v[1], v[2])
+}
+
 #[test]
 fn the_cornell_box_mean_matches_mitsuba() {
-    // Mitsuba 3.9.1 path tracer, max_depth 8 (= 7 bounces), 256² at 64 spp: (0.2400, 0.1410,
-    // 0.0599). The image mean barely depends on resolution; at 64² × 64 spp its noise is ~0.3%.
+    // Mitsuba 3.9.1 path tracer, max_depth 8 (= 7 bounces), 256² at 64 spp. The image mean
+    // barely depends on resolution. Eight independent 64² × 64 spp renders (seeds 0–7) give the
+    // mean's noise from their spread, σ₁ for one render; Mitsuba's figure has the noise of 16
+    // times the pixels (σ₁/4) and is rounded to 4 decimals. The band is the Student-t quantile
+    // with 7 degrees of freedom at α = 10⁻⁴ (false failure below 10⁻⁴ per channel) times the
+    // difference's standard error, plus the rounding: the noise part is under 4σ₁, where the old
+    // fixed 2% band was about 20σ₁ (σ₁ ≈ 0.1% of the mean) and let a 1.5% bias pass.
+    use statrs::distribution::{ContinuousCDF, StudentsT};
     let scene = cornell().unwrap();
-    let o = RenderOptions {
-        width: 64,
-        height: 64,
-        ..opts(64, 7, SamplerKind::Sobol, LightStrategy::Mis)
-    };
-    let m = render(&scene, &o, || {}).unwrap().image.mean();
-    let mitsuba = DVec3::new(0.2400, 0.1410, 0.0599);
-    assert!(((m - mitsuba) / mitsuba).abs().max_element() < 0.02, "{m}");
+    let means: Vec<DVec3> = (0..8)
+        .map(|seed| {
+            let o = RenderOptions {
+                width: 64,
+                height: 64,
+                seed,
+                ..opts(64, 7, SamplerKind::Sobol, LightStrategy::Mis)
+            };
+            render(&scene, &o, || {}).unwrap().image.mean()
+        })
+        .collect();
+    let k = means.len() as f64;
+    let m = means.iter().sum::<DVec3>() / k;
+    let sigma_one =
+        (means.iter().map(|x| (*x - m) * (*x - m)).sum::<DVec3>() / (k - 1.0)).powf(0.5);
+    let se = (sigma_one * sigma_one / k + sigma_one * sigma_one / 16.0).powf(0.5);
+    let t = StudentsT::new(0.0, 1.0, k - 1.0)
+        .unwrap()
+        .inverse_cdf(1.0 - 0.5e-4);
+    let band = se * t + DVec3::splat(5e-5);
+    let mitsuba = mitsuba_cornell_mean();
+    assert!(
+        (m - mitsuba).abs().cmple(band).all(),
+        "mean {m}, Mitsuba {mitsuba}, band {band} (one render's σ {sigma_one})"
+    );
+    // The noise part of the band is under 4σ₁ (the rounding of the published figure adds a
+    // fixed 5·10⁻⁵).
+    assert!(
+        (se * t).cmplt(sigma_one * 4.0).all(),
+        "band {band}, σ₁ {sigma_one}"
+    );
 }
 
 #[test]

@@ -5,7 +5,6 @@
 mod common;
 
 use common::{json, mcint, one_line_error, stdout, temp_dir};
-use std::path::Path;
 
 /// Runs `args` and requires the one-line error to contain every needle.
 fn refused(args: &[&str], needles: &[&str]) {

@@ -119,27 +119,59 @@ fn directions(dim: usize) -> Cow<'static, [u32]> {
     Cow::Owned(lay_out(dim))
 }
 
+/// The Joe–Kuo D6 parameters of dimensions 2 … 21201, bit-packed by `build.rs`.
+static JOE_KUO: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/joe-kuo-d6.bits"));
+
+/// Reads the packed parameters in order (see `build.rs`).
+struct Params {
+    at: usize,
+}
+
+impl Params {
+    fn take(&mut self, width: usize) -> u32 {
+        let mut v = 0;
+        for b in 0..width {
+            let bit = (JOE_KUO[self.at / 8] >> (self.at % 8)) & 1;
+            v |= u32::from(bit) << b;
+            self.at += 1;
+        }
+        v
+    }
+}
+
+/// The 32 direction numbers `v₁ … v₃₂` of every dimension up to `dim`, most significant bit
+/// first (Bratley and Fox 1988, Joe and Kuo 2008): dimension 1 is the van der Corput sequence,
+/// `v_k = 2^(32−k)`; the others start from `v_k = m_k 2^(32−k)`, `k ≤ s`, and follow the
+/// recurrence of their primitive polynomial `x^s + a₁x^(s−1) + … + a_(s−1)x + 1`,
+/// `v_k = a₁v_(k−1) ⊕ … ⊕ a_(s−1)v_(k−s+1) ⊕ v_(k−s) ⊕ (v_(k−s) ≫ s)`.
+fn direction_numbers(dim: usize) -> Vec<[u32; 32]> {
+    let mut params = Params { at: 0 };
+    let mut table = Vec::with_capacity(dim);
+    table.push(std::array::from_fn(|i| 1u32 << (31 - i)));
+    for _ in 1..dim {
+        let s = params.take(5) as usize;
+        let a = params.take(s - 1);
+        let mut v = [0u32; 32];
+        for (k, vk) in v.iter_mut().enumerate().take(s) {
+            *vk = params.take(k + 1) << (31 - k);
+        }
+        for i in s..32 {
+            let mut x = v[i - s] ^ (v[i - s] >> s);
+            for k in 1..s {
+                if (a >> (s - 1 - k)) & 1 == 1 {
+                    x ^= v[i - k];
+                }
+            }
+            v[i] = x;
+        }
+        table.push(v);
+    }
+    table
+}
+
 /// The direction table of `dim` dimensions in this sampler's layout.
 fn lay_out(dim: usize) -> Vec<u32> {
-    use sobol::params::JoeKuoD6;
-    // Up to 1000 dimensions only the dimensions asked for are computed from the parsed
-    // parameters (a few microseconds); the extended table is computed once, whole.
-    static STANDARD: OnceLock<JoeKuoD6> = OnceLock::new();
-    static EXTENDED: OnceLock<Vec<Vec<u32>>> = OnceLock::new();
-    let standard;
-    let table = if dim <= 1000 {
-        let params = STANDARD.get_or_init(JoeKuoD6::standard);
-        standard = sobol::Sobol::<u32>::init_direction_vals::<u32>(dim, 32, params);
-        &standard
-    } else {
-        EXTENDED.get_or_init(|| {
-            sobol::Sobol::<u32>::init_direction_vals::<u32>(
-                Sobol::MAX_DIM,
-                32,
-                &JoeKuoD6::extended(),
-            )
-        })
-    };
+    let table = direction_numbers(dim);
     // Padded by PAD zeros, so that fixed-width groups may read past the last dimension.
     let mut out = vec![0u32; 32 * dim + PAD];
     for (j, column) in table[..dim].iter().enumerate() {
@@ -316,4 +348,30 @@ impl Sobol {
 fn to_unit(reversed: u32) -> f64 {
     // v/2^32 = (v − 2^31)/2^32 + ½, exactly: the signed i32 → f64 conversion vectorizes.
     f64::from((reversed.reverse_bits() ^ 0x8000_0000) as i32) * INV_2_32 + 0.5
+}
+
+#[cfg(test)]
+mod tests {
+    use super::direction_numbers;
+
+    /// FNV-1a of the direction numbers, dimension by dimension, little-endian.
+    fn fnv(table: &[[u32; 32]]) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in table.iter().flatten() {
+            for b in v.to_le_bytes() {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+        h
+    }
+
+    /// The packed parameters give exactly the direction numbers the `sobol` crate computes
+    /// (`Sobol::<u32>::init_direction_vals(dims, 32, …)` with its 1000- and 21201-dimension
+    /// Joe–Kuo tables, hashed the same way when this was written).
+    #[test]
+    fn direction_numbers_are_the_sobol_crates() {
+        assert_eq!(fnv(&direction_numbers(1000)), 0x4b60_6c4b_2958_99de);
+        assert_eq!(fnv(&direction_numbers(21201)), 0x7b19_fbfa_e2d4_4219);
+    }
 }

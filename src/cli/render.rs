@@ -3,7 +3,7 @@
 use super::CliResult;
 use super::args::{JsonArg, SamplerArgs};
 use mcint::experiment::scenes;
-use mcint::render::{Image, LightStrategy, RenderOptions, check_image_path, render};
+use mcint::render::{Image, LightStrategy, RenderError, RenderOptions, check_image_path, render};
 use mcint::sampler::Design;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -95,7 +95,13 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         std_error: args.std_error.is_some(),
         terms: args.terms,
     };
-    opts.check(rayon::current_num_threads())?;
+    opts.check(rayon::current_num_threads())
+        .map_err(|e| match e {
+            RenderError::StdErrorSamples { spp } => format!(
+                "--std-error needs --spp 2 or more (one sample per pixel has no variance estimate), got --spp {spp}"
+            ),
+            e => e.to_string(),
+        })?;
     // Every output checked, and the reference read, before any rendering.
     let terms: Vec<PathBuf> = if args.terms {
         (0..=opts.max_depth as usize)

@@ -1,5 +1,6 @@
 //! What to render and how: image size, samples, depth, sampler, direct-light strategy, outputs.
 
+use crate::memory::MemoryError;
 use crate::name::UnknownName;
 use crate::sampler::{Design, SamplerError, SamplerKind};
 use std::fmt;
@@ -106,25 +107,33 @@ impl RenderOptions {
 }
 
 impl RenderOptions {
-    /// The most memory a render may take: 8 GiB for its images and every worker's buffers.
-    pub const MAX_BYTES: u64 = 8 << 30;
-
     /// The bytes a render with these options takes on `threads` workers: 24 per pixel for each
-    /// requested image (the terms are `max_depth + 1` images), and per worker one pixel's sample
-    /// tables (16 bytes per sample and dimension pair), path states and per-sample terms.
+    /// requested image (the terms are `max_depth + 1` images), each image row's handle on every
+    /// image, and per worker one pixel's sample tables (16 bytes per sample and dimension pair),
+    /// path states and per-sample terms. Saturates at `u64::MAX` rather than wrapping.
     pub fn memory(&self, threads: usize) -> u64 {
         let pixels = u64::from(self.width) * u64::from(self.height);
         let terms = u64::from(self.max_depth) + 1;
         let images = 1 + u64::from(self.std_error) + if self.terms { terms } else { 0 };
         let pairs = super::pixel_samples::pairs(self.max_depth) as u64;
-        let per_worker = u64::from(self.spp) * (16 * pairs + 24 * terms + 320);
+        let per_worker = u64::from(self.spp)
+            .saturating_mul((16 * pairs).saturating_add(24 * terms).saturating_add(320))
+            .saturating_add(24 * terms)
+            .saturating_add(pairs);
+        // A row's slice of each image (a pointer and a length), and each image's row iterator.
+        let rows = u64::from(self.height)
+            .saturating_mul(16 * images + 64)
+            .saturating_add(32 * images);
         pixels
             .saturating_mul(24 * images)
+            .saturating_add(rows)
             .saturating_add(per_worker.saturating_mul(threads as u64))
     }
 
-    /// Checks the options before any work: a non-empty image, a design the sampler accepts,
-    /// and memory within [`Self::MAX_BYTES`] on `threads` workers.
+    /// Checks the options before any work: a non-empty image, at least 2 samples per pixel for a
+    /// standard error, a design the sampler accepts, and [`memory`](Self::memory) on `threads`
+    /// workers within the memory this process may still use ([`crate::memory::check`]: the
+    /// smallest of the address-space limit, the cgroup's limit and the available memory).
     ///
     /// # Errors
     /// [`RenderError`].
@@ -132,18 +141,23 @@ impl RenderOptions {
         if self.width == 0 || self.height == 0 || self.spp == 0 {
             return Err(RenderError::Empty);
         }
+        if self.std_error && self.spp < 2 {
+            return Err(RenderError::StdErrorSamples { spp: self.spp });
+        }
         self.design
             .build(2, u64::from(self.spp), 0)
             .map_err(RenderError::Sampler)?;
-        let bytes = self.memory(threads);
-        if bytes > Self::MAX_BYTES {
-            return Err(RenderError::TooLarge {
-                bytes,
-                max: Self::MAX_BYTES,
-            });
-        }
-        Ok(())
+        crate::memory::check(
+            "the render's images and sample buffers",
+            self.memory(threads),
+        )
+        .map_err(RenderError::TooLarge)
     }
+}
+
+/// Bytes in GiB, for messages.
+fn gib(bytes: u64) -> f64 {
+    bytes as f64 / (1u64 << 30) as f64
 }
 
 /// Why a render cannot start.
@@ -153,19 +167,24 @@ pub enum RenderError {
     /// Zero width, height or spp.
     #[error("width, height and spp must be at least 1")]
     Empty,
+    /// A standard error asked for with fewer than 2 samples per pixel: one sample has no
+    /// variance estimate.
+    #[error(
+        "a standard-error image needs at least 2 samples per pixel (one sample has no variance estimate), got {spp}"
+    )]
+    StdErrorSamples {
+        /// The samples per pixel asked for.
+        spp: u32,
+    },
     /// The sampler rejects the per-pixel design (e.g. stratified needs `spp = m²`).
     #[error("per-pixel 2-D designs of spp points: {0}")]
     Sampler(SamplerError),
-    /// The render would need more memory than allowed.
+    /// The render would need more memory than this process may use.
     #[error(
-        "the render needs {:.1} GiB for its images and sample buffers, above the limit of {:.0} GiB; lower the size, spp or depth, or ask for fewer outputs",
-        *bytes as f64 / (1u64 << 30) as f64,
-        *max as f64 / (1u64 << 30) as f64
+        "the render needs {:.1} GiB for its images and sample buffers but {:.1} GiB is left under {}; lower the size, spp or depth, or ask for fewer outputs",
+        gib(.0.needed),
+        gib(.0.budget.bytes),
+        .0.budget.limit
     )]
-    TooLarge {
-        /// The bytes needed.
-        bytes: u64,
-        /// The limit.
-        max: u64,
-    },
+    TooLarge(MemoryError),
 }

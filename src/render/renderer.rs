@@ -39,8 +39,9 @@ struct RowOut<'a> {
 /// sample tables and paths; nothing per pixel besides.
 ///
 /// # Errors
-/// [`RenderError`] for an empty image, a design the sampler rejects, or a render beyond
-/// [`RenderOptions::MAX_BYTES`] ([`RenderOptions::check`]).
+/// [`RenderError`] for an empty image, a standard error from one sample per pixel, a design the
+/// sampler rejects, or a render beyond the memory this process may use
+/// ([`RenderOptions::check`]).
 pub fn render(
     scene: &Scene,
     opts: &RenderOptions,

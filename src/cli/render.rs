@@ -132,10 +132,8 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         .reference
         .as_deref()
         .map(|p| {
-            let img = Image::read_pfm(p).map_err(|e| format!("--reference: {e}"))?;
-            img.check_size(&Image::new(opts.width, opts.height))
-                .map_err(|e| format!("--reference: {e}"))?;
-            Ok::<Image, String>(img)
+            Image::read_reference(p, opts.width, opts.height)
+                .map_err(|e| format!("--reference: {e}"))
         })
         .transpose()?;
     let bar = super::progress::bar(u64::from(opts.height), "rows", quiet);

@@ -1,6 +1,6 @@
 //! Linear RGB images: PNG (tone-mapped sRGB), PFM and OpenEXR output, and error metrics.
 
-use crate::io::{OutputError, write_atomic};
+use crate::io::{InputError, OutputError, read_input, write_atomic};
 use glam::DVec3;
 use std::path::{Path, PathBuf};
 
@@ -54,7 +54,52 @@ pub enum ImageError {
     /// The file could not be written.
     #[error(transparent)]
     Write(#[from] OutputError),
+    /// The file could not be read, is larger than its cap, or would not fit in memory.
+    #[error(transparent)]
+    Read(#[from] InputError),
+    /// A reference holds more bytes than a color PFM of the image's size can.
+    #[error(
+        "{} holds more than the {} a color PFM of {width}×{height} pixels takes: the reference must have the image's size",
+        path.display(),
+        crate::memory::bytes(*limit)
+    )]
+    LargerThanImage {
+        /// The file.
+        path: PathBuf,
+        /// The image's width.
+        width: u32,
+        /// The image's height.
+        height: u32,
+        /// The most bytes such a PFM holds.
+        limit: u64,
+    },
+    /// A reference pixel that is not a finite value ≥ 0 (radiance never is).
+    #[error(
+        "{}: pixel ({x}, {y}) has {} = {value}; a reference must hold finite values ≥ 0",
+        path.display(),
+        ["red", "green", "blue"][*channel]
+    )]
+    BadPixel {
+        /// The file.
+        path: PathBuf,
+        /// The pixel's column, from the left.
+        x: u32,
+        /// The pixel's row, from the top.
+        y: u32,
+        /// The channel: 0 red, 1 green, 2 blue.
+        channel: usize,
+        /// The value.
+        value: f64,
+    },
 }
+
+/// The most bytes of a PFM header [`Image::read_pfm`] accepts: `PF`, the width, the height
+/// and the scale with the whitespace between them take well under this.
+pub const PFM_HEADER_MAX: u64 = 256;
+
+/// The most bytes [`Image::read_pfm`] reads: 16 GiB, a color PFM of 1.4 billion pixels, far
+/// beyond any reference image (what fits in memory is checked besides).
+pub const PFM_MAX_BYTES: u64 = 16 << 30;
 
 /// The image formats by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -218,43 +263,124 @@ impl Image {
         Ok(())
     }
 
-    /// Reads a PFM file (color, either byte order).
+    /// Reads a PFM file (color, either byte order), of at most [`PFM_MAX_BYTES`] bytes.
     ///
     /// # Errors
-    /// A missing or malformed file.
+    /// [`ImageError::Read`] for a file that cannot be read, is larger than the cap or does not
+    /// fit in memory, [`ImageError::Unreadable`] for a malformed one (a header whose size
+    /// overflows included).
     pub fn read_pfm(path: &Path) -> Result<Image, ImageError> {
+        Self::parse_pfm(path, &read_input(path, PFM_MAX_BYTES)?)
+    }
+
+    /// Reads a reference for a `width × height` image: a PFM of exactly that size whose every
+    /// value is finite and ≥ 0. No more bytes are read than such a PFM holds, so an endless or
+    /// oversized file is refused at once.
+    ///
+    /// # Errors
+    /// As [`read_pfm`](Self::read_pfm), and [`ImageError::LargerThanImage`],
+    /// [`ImageError::SizeMismatch`] or [`ImageError::BadPixel`] (the first bad value, row by
+    /// row from the top-left).
+    pub fn read_reference(path: &Path, width: u32, height: u32) -> Result<Image, ImageError> {
+        // At most 2⁶⁴ pixels of 12 bytes: in u128, no overflow.
+        let data = u128::from(width) * u128::from(height) * 12;
+        let limit = u64::try_from(data + u128::from(PFM_HEADER_MAX)).unwrap_or(u64::MAX);
+        let bytes = read_input(path, limit).map_err(|e| match e {
+            InputError::TooLarge { path, .. } => ImageError::LargerThanImage {
+                path,
+                width,
+                height,
+                limit,
+            },
+            e => ImageError::Read(e),
+        })?;
+        let img = Self::parse_pfm(path, &bytes)?;
+        Image::new_unallocated(width, height).check_size(&img)?;
+        let bad = img.pixels.iter().enumerate().find_map(|(k, p)| {
+            (0..3)
+                .find(|&c| !(p[c].is_finite() && p[c] >= 0.0))
+                .map(|c| (k, c, p[c]))
+        });
+        if let Some((k, channel, value)) = bad {
+            let w = width as usize;
+            return Err(ImageError::BadPixel {
+                path: path.to_owned(),
+                x: (k % w) as u32,
+                y: (k / w) as u32,
+                channel,
+                value,
+            });
+        }
+        Ok(img)
+    }
+
+    /// A `width × height` image with no pixels, for size checks.
+    fn new_unallocated(width: u32, height: u32) -> Image {
+        Image {
+            width,
+            height,
+            pixels: Vec::new(),
+        }
+    }
+
+    /// Parses the bytes of a PFM file read from `path`.
+    fn parse_pfm(path: &Path, bytes: &[u8]) -> Result<Image, ImageError> {
         let fail = |s: &str| ImageError::Unreadable {
             path: path.to_owned(),
             reason: s.to_owned(),
         };
-        let bytes = std::fs::read(path).map_err(|e| fail(&e.to_string()))?;
+        // The header lies within the first PFM_HEADER_MAX bytes: four fields and the one
+        // whitespace byte that ends it.
+        let head = &bytes[..bytes.len().min(PFM_HEADER_MAX as usize)];
         let mut fields = Vec::new();
         let mut pos = 0;
-        while fields.len() < 4 && pos < bytes.len() {
-            while pos < bytes.len() && bytes[pos].is_ascii_whitespace() {
+        while fields.len() < 4 {
+            while pos < head.len() && head[pos].is_ascii_whitespace() {
                 pos += 1;
             }
             let start = pos;
-            while pos < bytes.len() && !bytes[pos].is_ascii_whitespace() {
+            while pos < head.len() && !head[pos].is_ascii_whitespace() {
                 pos += 1;
             }
-            fields.push(String::from_utf8_lossy(&bytes[start..pos]).into_owned());
+            if start == pos {
+                break;
+            }
+            fields.push(String::from_utf8_lossy(&head[start..pos]).into_owned());
         }
-        pos += 1;
-        if fields.len() < 4 || fields[0] != "PF" {
+        if fields.first().map(String::as_str) != Some("PF") {
             return Err(fail("the header must start with PF"));
         }
+        if fields.len() < 4 || pos >= head.len() {
+            return Err(fail(
+                "the header must hold PF, the width, the height and the scale",
+            ));
+        }
+        pos += 1;
         let (w, h, scale): (u32, u32, f64) =
             match (fields[1].parse(), fields[2].parse(), fields[3].parse()) {
-                (Ok(w), Ok(h), Ok(s)) => (w, h, s),
+                (Ok(w), Ok(h), Ok(s)) if s != 0.0 && f64::is_finite(s) => (w, h, s),
                 _ => return Err(fail("bad width, height or scale")),
             };
-        let n = w as usize * h as usize;
-        if bytes.len() < pos + n * 12 {
+        let size = (w as usize)
+            .checked_mul(h as usize)
+            .and_then(|n| Some((n, n.checked_mul(12)?)))
+            .and_then(|(n, data)| Some((n, pos.checked_add(data)?)));
+        let Some((n, end)) = size else {
+            return Err(fail(&format!(
+                "its header's {w}×{h} pixels are more than this machine can address"
+            )));
+        };
+        if bytes.len() < end {
             return Err(fail("the file is shorter than its header says"));
         }
+        crate::memory::check("the image", crate::memory::times(n as u64, 24)).map_err(
+            |source| InputError::Memory {
+                path: path.to_owned(),
+                source,
+            },
+        )?;
         let mut img = Image::new(w, h);
-        for (k, chunk) in bytes[pos..pos + n * 12].chunks_exact(4).enumerate() {
+        for (k, chunk) in bytes[pos..end].chunks_exact(4).enumerate() {
             let raw: [u8; 4] = chunk.try_into().expect("4 bytes");
             let v = f64::from(if scale < 0.0 {
                 f32::from_le_bytes(raw)

@@ -42,7 +42,7 @@ mod scene_file;
 mod wavefront;
 
 pub use camera::Camera;
-pub use image::{Image, ImageError, check_image_path, srgb8};
+pub use image::{Image, ImageError, PFM_HEADER_MAX, PFM_MAX_BYTES, check_image_path, srgb8};
 pub use irradiance::{Irradiance, IrradianceError, IrradianceStrategy};
 pub use material::{Material, MaterialError};
 pub use mesh::MeshError;

@@ -16,7 +16,9 @@
 //! is renamed into place, so a run killed while writing (SIGKILL included) leaves nothing behind;
 //! elsewhere, or on a file system without unnamed files, it is a hidden sibling
 //! `.STEM.partial-PID.EXT` that [`remove_partial_files`] deletes (the command line calls it on
-//! SIGINT and SIGTERM) and that a later write of the same path removes once its process is gone.
+//! SIGINT and SIGTERM) and that a later write of the same path removes once its process is gone
+//! (a process lists a folder for such leftovers once, at its first write there, so writing many
+//! files into one folder takes time linear in their number).
 //!
 //! **Inputs.** [`read_input`] reads at most a given number of bytes and refuses anything
 //! larger, so `/dev/zero` or a huge file given as a small input is refused at once, not read into
@@ -381,31 +383,50 @@ pub fn remove_partial_files() {
     }
 }
 
-/// Removes `.STEM.partial-PID.EXT` siblings of `path` left by processes that no longer run.
+/// The hidden `.….partial-….…` files of each folder this process has written in, as its first
+/// write there found them: the folder is listed once, not once per file written (a render's
+/// thousands of term images in one folder would otherwise list it thousands of times).
+static PARTIALS_FOUND: Mutex<Option<std::collections::HashMap<PathBuf, Vec<String>>>> =
+    Mutex::new(None);
+
+/// Removes `.STEM.partial-PID.EXT` siblings of `path` left by processes that no longer run:
+/// those found when this process first wrote in the folder (see [`PARTIALS_FOUND`]).
 fn remove_stale_partials(path: &Path) {
     if !Path::new("/proc/self").exists() {
         return;
     }
     let (stem, ext) = stem_and_ext(path);
     let prefix = format!(".{stem}.partial-");
-    let Ok(entries) = std::fs::read_dir(folder(path)) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let name = entry.file_name();
+    let dir = folder(path);
+    let mut found = PARTIALS_FOUND.lock().unwrap_or_else(|e| e.into_inner());
+    let names = found
+        .get_or_insert_with(Default::default)
+        .entry(dir.to_owned())
+        .or_insert_with(|| {
+            let Ok(entries) = std::fs::read_dir(dir) else {
+                return Vec::new();
+            };
+            entries
+                .flatten()
+                .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+                .filter_map(|e| e.file_name().into_string().ok())
+                .filter(|n| n.starts_with('.') && n.contains(".partial-"))
+                .collect()
+        });
+    names.retain(|name| {
         let Some(pid) = name
-            .to_str()
-            .and_then(|n| n.strip_prefix(&prefix))
+            .strip_prefix(&prefix)
             .and_then(|n| n.strip_suffix(&ext))
             .filter(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
         else {
-            continue;
+            return true;
         };
-        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
-        if is_file && !Path::new("/proc").join(pid).exists() {
-            let _ = std::fs::remove_file(entry.path());
+        if Path::new("/proc").join(pid).exists() {
+            return true;
         }
-    }
+        let _ = std::fs::remove_file(dir.join(name));
+        false
+    });
 }
 
 /// An unnamed file in `dir` (`O_TMPFILE`), freed by the kernel unless linked into place.

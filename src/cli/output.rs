@@ -1,20 +1,26 @@
 //! Output files: checked before any work, CSV through the `csv` crate, written atomically.
 
 use serde::Serialize;
+use std::collections::HashMap;
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
 /// Checks the output paths of one command before it computes anything: each writable
-/// (`mcint::io::check_output`) and no two the same file. `outputs` pairs each path with the
-/// flag it came from, for the message.
+/// (`mcint::io::check_output`) and no two the same file ([`check_no_two_alike`]). `outputs`
+/// pairs each path with the flag it came from, for the message.
 pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
-    for (k, (flag, path)) in outputs.iter().enumerate() {
+    for (flag, path) in outputs {
         mcint::io::check_output(path).map_err(|e| format!("{flag}: {e}"))?;
-        let canonical = canonical(path);
-        if let Some((other, _)) = outputs[..k]
-            .iter()
-            .find(|(_, p)| canonical == self::canonical(p))
-        {
+    }
+    check_no_two_alike(outputs)
+}
+
+/// Checks that no two of `outputs` name the same file, in time linear in their number (a
+/// render's term images can be thousands): each path is resolved once and looked up in a table.
+pub fn check_no_two_alike(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
+    let mut seen: HashMap<PathBuf, &str> = HashMap::with_capacity(outputs.len());
+    for (flag, path) in outputs {
+        if let Some(other) = seen.insert(canonical(path), flag) {
             return Err(format!(
                 "{flag} and {other} name the same file {}; give each output its own file",
                 path.display()

@@ -113,14 +113,17 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     let mut outputs: Vec<(&str, &Path)> = vec![("--out", &args.out)];
     outputs.extend(args.std_error.as_deref().map(|p| ("--std-error", p)));
     outputs.extend(terms.iter().map(|p| ("--terms", p.as_path())));
+    // Each output's format and folder once, then no two alike: linear in the number of
+    // outputs (`--terms` at depth k writes k + 1 images).
     for (flag, path) in &outputs {
         check_image_path(path).map_err(|e| format!("{flag}: {e}"))?;
     }
-    super::output::check_distinct(&outputs)?;
+    super::output::check_no_two_alike(&outputs)?;
     if let Some(r) = &args.reference
+        && let reference = super::output::canonical(r)
         && let Some((flag, _)) = outputs
             .iter()
-            .find(|(_, p)| super::output::canonical(p) == super::output::canonical(r))
+            .find(|(_, p)| super::output::canonical(p) == reference)
     {
         return Err(format!(
             "--reference {} is also the {flag} output; write the new render elsewhere",

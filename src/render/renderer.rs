@@ -89,15 +89,16 @@ pub fn render(
                 let pixel = u64::from(row.y) * u64::from(opts.width) + u64::from(x);
                 samples.reset(opts, pixel);
                 rays += paths.trace(scene, opts, &camera, [x, row.y], samples);
-                pixel_terms.fill(DVec3::ZERO);
-                for (s, terms) in paths.terms().enumerate() {
-                    let l: DVec3 = terms.iter().sum();
+                // Only the terms some path reached: the rest are zero, in the images already.
+                let used = paths.used();
+                for s in 0..spp {
+                    let l: DVec3 = (0..used).map(|k| paths.term(k)[s]).sum();
                     for (c, v) in values.iter_mut().enumerate() {
                         v[s] = l[c];
                     }
-                    for (a, t) in pixel_terms.iter_mut().zip(terms) {
-                        *a += *t;
-                    }
+                }
+                for (k, a) in pixel_terms[..used].iter_mut().enumerate() {
+                    *a = paths.term(k).iter().fold(DVec3::ZERO, |a, t| a + *t);
                 }
                 let stats = values.each_ref().map(|v| MeanVar::from_slice(v));
                 let x = x as usize;
@@ -105,7 +106,7 @@ pub fn render(
                 if let Some(e) = &mut row.std_error {
                     e[x] = DVec3::from_array(stats.map(|m| m.std_error().unwrap_or(0.0)));
                 }
-                for (out, t) in row.terms.iter_mut().zip(pixel_terms.iter()) {
+                for (out, t) in row.terms.iter_mut().zip(&pixel_terms[..used]) {
                     out[x] = *t / spp as f64;
                 }
             }

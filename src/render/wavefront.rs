@@ -54,9 +54,13 @@ pub(crate) struct Wavefront {
     queries: Vec<(Ray, f64)>,
     found: Vec<Option<(usize, Hit)>>,
     blocked: Vec<bool>,
-    /// `terms[s · (max_depth + 1) + k]`: sample `s`'s estimate of `Rᵏ Le`.
+    /// `terms[k · spp + s]`: sample `s`'s estimate of `Rᵏ Le`, for `k < used`; the rest are
+    /// zero. Term-major, so that a pixel whose paths all end after a few bounces clears and
+    /// reads only those few rows, however deep `max_depth` is.
     terms: Vec<DVec3>,
     terms_n: usize,
+    /// The terms the last traced pixel reached: `R⁰ Le … R^(used − 1) Le`.
+    used: usize,
 }
 
 impl Wavefront {
@@ -88,12 +92,21 @@ impl Wavefront {
             blocked: vec![false; spp],
             terms: vec![DVec3::ZERO; spp * terms_n],
             terms_n,
+            used: 0,
         }
     }
 
-    /// Sample `s`'s estimates of the terms `R⁰Le … R^max_depth Le` of the last traced pixel.
-    pub(crate) fn terms(&self) -> std::slice::ChunksExact<'_, DVec3> {
-        self.terms.chunks_exact(self.terms_n)
+    /// How many terms the last traced pixel reached: every term `Rᵏ Le` with `k` at or beyond
+    /// this is zero for all its samples.
+    pub(crate) fn used(&self) -> usize {
+        self.used
+    }
+
+    /// Each sample's estimate of the term `Rᵏ Le` of the last traced pixel, for `k <`
+    /// [`used`](Self::used).
+    pub(crate) fn term(&self, k: usize) -> &[DVec3] {
+        let spp = self.paths.len();
+        &self.terms[k * spp..(k + 1) * spp]
     }
 
     /// Traces pixel `[x, y]`'s paths, leaving each sample's terms in [`terms`](Self::terms);
@@ -108,7 +121,8 @@ impl Wavefront {
     ) -> u64 {
         let terms_n = self.terms_n;
         let spp = self.paths.len();
-        self.terms.fill(DVec3::ZERO);
+        self.terms[..self.used * spp].fill(DVec3::ZERO);
+        self.used = 1;
         samples.build(opts, [0]);
         let film = samples.design(0);
         for (path, film) in self.paths.iter_mut().zip(film) {
@@ -122,7 +136,7 @@ impl Wavefront {
         self.active.clear();
         for (s, path) in self.paths.iter_mut().enumerate() {
             let dir = path.ray.dir;
-            self.terms[s * terms_n] += match self.hits[s] {
+            self.terms[s] += match self.hits[s] {
                 None => scene.environment().map_or(DVec3::ZERO, |e| e.radiance(dir)),
                 Some((shape, hit)) => {
                     (path.shape, path.hit, path.beta) = (shape, hit, DVec3::ONE);
@@ -135,6 +149,7 @@ impl Wavefront {
             if self.active.is_empty() {
                 break;
             }
+            self.used = bounce + 1;
             self.shade(scene, opts, bounce, samples);
             rays += (self.shadows.len() + self.next.len()) as u64;
             // The shadow rays (queued by `shade`), as one batch.
@@ -142,7 +157,7 @@ impl Wavefront {
             scene.occluded_many(&self.queries, blocked);
             for (sh, &blocked) in self.shadows.iter().zip(&*blocked) {
                 if !blocked {
-                    self.terms[sh.sample * terms_n + bounce] += sh.value;
+                    self.terms[bounce * spp + sh.sample] += sh.value;
                 }
             }
             // The continuing rays, as one batch.
@@ -236,6 +251,7 @@ impl Wavefront {
     /// and their new vertices; those paths become the active ones.
     fn gather(&mut self, scene: &Scene, opts: &RenderOptions, bounce: usize) {
         let mis = light_mis(opts.strategy);
+        let spp = self.paths.len();
         self.active.clear();
         for &s in &self.next {
             let path = &mut self.paths[s];
@@ -244,7 +260,7 @@ impl Wavefront {
                 let (le, p_light) = found_light(scene, path.ray.origin, path.ray.dir, hit);
                 if le.max_element() > 0.0 {
                     let w = bsdf_weight(mis, p_light, path.p_bsdf);
-                    self.terms[s * self.terms_n + bounce] += path.beta * le * w;
+                    self.terms[bounce * spp + s] += path.beta * le * w;
                 }
             }
             if let Some((shape, hit)) = hit {

@@ -262,18 +262,30 @@ impl Shape {
         (p, normal)
     }
 
+    /// The smallest sphere or disk radius accepted, `10⁻¹⁵⁰`: the area and the intersection
+    /// tests square the radius, and below about `10⁻¹⁵⁴` the square is no longer a normal
+    /// number (below `10⁻¹⁶²` it is zero).
+    pub const MIN_RADIUS: f64 = 1e-150;
+
+    /// The largest sphere or disk radius accepted, `10¹⁵⁰`: the area (`4πr²`) and the
+    /// intersection tests square the radius, and above about `10¹⁵³` the square overflows.
+    pub const MAX_RADIUS: f64 = 1e150;
+
     /// The shape if its parameters describe a real surface, with a disk's normal made unit.
     ///
     /// # Errors
-    /// [`ShapeError`]: a NaN or infinite coordinate, a radius that is not positive, a zero
+    /// [`ShapeError`]: a NaN or infinite coordinate, a radius that is not positive or lies
+    /// outside [`MIN_RADIUS`](Self::MIN_RADIUS)`..=`[`MAX_RADIUS`](Self::MAX_RADIUS), a zero
     /// normal, or a quad or triangle of zero (or non-finite) area.
     pub fn validated(self) -> Result<Shape, ShapeError> {
         let finite = |v: &[DVec3]| v.iter().all(|v| v.is_finite());
         let positive = |r: f64| {
-            if r.is_finite() && r > 0.0 {
-                Ok(())
-            } else {
+            if !(r.is_finite() && r > 0.0) {
                 Err(ShapeError::Radius(r))
+            } else if !(Shape::MIN_RADIUS..=Shape::MAX_RADIUS).contains(&r) {
+                Err(ShapeError::RadiusRange(r))
+            } else {
+                Ok(())
             }
         };
         let shape = match self {
@@ -336,10 +348,25 @@ pub enum ShapeError {
     /// A sphere's or disk's radius is not a positive finite number.
     #[error("the radius must be a finite number > 0 (got {0})")]
     Radius(f64),
+    /// A sphere's or disk's radius outside [`Shape::MIN_RADIUS`]`..=`[`Shape::MAX_RADIUS`],
+    /// whose square (in the area and the ray tests) would overflow or vanish.
+    #[error(
+        "the radius must lie between 1e-150 and 1e150, where its square, the area and the ray tests stay finite and non-zero (got {0:e})"
+    )]
+    RadiusRange(f64),
     /// A disk's normal is the zero vector.
     #[error("the normal must be a non-zero vector")]
     ZeroNormal,
     /// A quad's or triangle's edges are parallel (or huge): no finite, positive area.
-    #[error("the shape has no finite, positive area (got {0}): its edges must span a plane")]
+    #[error("the shape has no finite, positive area (got {area}): {hint}", area = .0, hint = area_hint(*.0))]
     Area(f64),
+}
+
+/// What a quad's or triangle's area of `area` says is wrong with its edges.
+fn area_hint(area: f64) -> &'static str {
+    if area.is_finite() {
+        "its edges must span a plane"
+    } else {
+        "its edges are too long for their product to be finite; keep coordinates within 1e150"
+    }
 }

@@ -6,11 +6,30 @@ use super::material::{Material, MaterialError};
 use super::mesh::{MeshError, read_obj};
 use super::scene::{Scene, SceneError, Settings};
 use crate::geometry::{Shape, ShapeError};
+use crate::io::InputError;
 use crate::light::{Environment, LightError};
 use glam::DVec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// The largest scene file read: 16 MiB of TOML, thousands of times what a scene of shapes and
+/// materials takes (big geometry belongs in OBJ meshes, which have their own cap,
+/// [`MESH_MAX_BYTES`](super::MESH_MAX_BYTES)).
+pub const SCENE_FILE_MAX_BYTES: u64 = 16 << 20;
+
+/// Why reading failed, without the path (the [`SceneFileError`] names it).
+fn read_reason(e: &InputError) -> String {
+    match e {
+        InputError::Read { reason, .. } => reason.clone(),
+        InputError::TooLarge { limit, .. } => format!(
+            "it holds more than {}, the most a scene file may hold",
+            crate::memory::bytes(*limit)
+        ),
+        InputError::IsFolder { .. } => "it is a folder".to_owned(),
+        InputError::Memory { source, .. } => source.to_string(),
+    }
+}
 
 /// Why a scene file could not be loaded: the file, then what was wrong where.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -173,8 +192,8 @@ impl Scene {
             path: path.to_owned(),
             problem,
         };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| fail(SceneFileProblem::Read(e.to_string())))?;
+        let text = crate::io::read_input_text(path, SCENE_FILE_MAX_BYTES)
+            .map_err(|e| fail(SceneFileProblem::Read(read_reason(&e))))?;
         let file: SceneFile = toml::from_str(&text).map_err(|e| {
             let line = e
                 .span()

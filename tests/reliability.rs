@@ -327,11 +327,11 @@ fn huge_sizes_are_refused_with_the_number() {
                 "--out",
                 out,
             ][..],
-            "above the limit of 8 GiB",
+            "is left under",
         ),
         (
             &["render", "--max-depth", "4294967295", "--out", out][..],
-            "above the limit of 8 GiB",
+            "is left under",
         ),
         (
             &[
@@ -346,7 +346,7 @@ fn huge_sizes_are_refused_with_the_number() {
         ),
         (
             &["--threads", "10000", "pi"][..],
-            "--threads must be between 1 and",
+            "--threads must be a whole number from 1 to",
         ),
     ] {
         refused(args, &[needle]);

@@ -1,16 +1,30 @@
 //! Output files: checked before any work, CSV through the `csv` crate, written atomically.
 
 use serde::Serialize;
+use std::collections::HashMap;
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
 /// Checks the output paths of one command before it computes anything: each writable
-/// (`mcint::io::check_output`) and no two the same file. `outputs` pairs each path with the
-/// flag it came from, for the message.
+/// (`mcint::io::check_output`) and no two the same file ([`check_no_two_alike`]). `outputs`
+/// pairs each path with the flag it came from, for the message.
 pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
-    for (k, (flag, path)) in outputs.iter().enumerate() {
+    for (flag, path) in outputs {
         mcint::io::check_output(path).map_err(|e| format!("{flag}: {e}"))?;
-        if let Some((other, _)) = outputs[..k].iter().find(|(_, p)| same_file(path, p)) {
+    }
+    check_no_two_alike(outputs)
+}
+
+/// Checks that no two of `outputs` name the same file, in time linear in their number (a
+/// render's term images can be thousands): each path is resolved once ([`FileKey`]) and looked
+/// up in a table.
+pub fn check_no_two_alike(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
+    let mut seen: HashMap<FileKey, &str> = HashMap::with_capacity(outputs.len());
+    for (flag, path) in outputs {
+        let Some(key) = FileKey::of(path) else {
+            continue;
+        };
+        if let Some(other) = seen.insert(key, flag) {
             return Err(format!(
                 "{flag} and {other} name the same file {}; give each output its own file",
                 path.display()
@@ -21,16 +35,29 @@ pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// Whether writing `a` and `b` would write one file: the same path once links are followed, or
-/// two hard links of one file. A character device (`/dev/null`) is never "the same file": each
-/// output streams through it on its own.
+/// Whether writing `a` and `b` would write one file ([`FileKey`]).
 pub fn same_file(a: &Path, b: &Path) -> bool {
-    use std::os::unix::fs::{FileTypeExt, MetadataExt};
-    match (std::fs::metadata(a), std::fs::metadata(b)) {
-        (Ok(ma), Ok(mb)) => {
-            !ma.file_type().is_char_device() && ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    matches!((FileKey::of(a), FileKey::of(b)), (Some(x), Some(y)) if x == y)
+}
+
+/// What identifies the file a path writes: an existing file's device and inode (so two hard
+/// links, or a link and its target, are one file), else the path with its folder resolved and
+/// links followed. A character device (`/dev/null`) has none: each output streams through it on
+/// its own.
+#[derive(Debug, PartialEq, Eq, Hash)]
+enum FileKey {
+    Inode(u64, u64),
+    Path(PathBuf),
+}
+
+impl FileKey {
+    fn of(path: &Path) -> Option<FileKey> {
+        use std::os::unix::fs::{FileTypeExt, MetadataExt};
+        match std::fs::metadata(path) {
+            Ok(m) if m.file_type().is_char_device() => None,
+            Ok(m) => Some(FileKey::Inode(m.dev(), m.ino())),
+            Err(_) => Some(FileKey::Path(canonical(path))),
         }
-        _ => canonical(a) == canonical(b),
     }
 }
 

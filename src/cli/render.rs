@@ -3,7 +3,7 @@
 use super::CliResult;
 use super::args::{JsonArg, SamplerArgs};
 use mcint::experiment::scenes;
-use mcint::render::{Image, LightStrategy, RenderOptions, check_image_path, render};
+use mcint::render::{Image, LightStrategy, RenderError, RenderOptions, check_image_path, render};
 use mcint::sampler::Design;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -95,7 +95,13 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         std_error: args.std_error.is_some(),
         terms: args.terms,
     };
-    opts.check(rayon::current_num_threads())?;
+    opts.check(rayon::current_num_threads())
+        .map_err(|e| match e {
+            RenderError::StdErrorSamples { spp } => format!(
+                "--std-error needs --spp 2 or more (one sample per pixel has no variance estimate), got --spp {spp}"
+            ),
+            e => e.to_string(),
+        })?;
     // Every output checked, and the reference read, before any rendering.
     let terms: Vec<PathBuf> = if args.terms {
         (0..=opts.max_depth as usize)
@@ -107,10 +113,12 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     let mut outputs: Vec<(&str, &Path)> = vec![("--out", &args.out)];
     outputs.extend(args.std_error.as_deref().map(|p| ("--std-error", p)));
     outputs.extend(terms.iter().map(|p| ("--terms", p.as_path())));
+    // Each output's format and folder once, then no two alike: linear in the number of
+    // outputs (`--terms` at depth k writes k + 1 images).
     for (flag, path) in &outputs {
         check_image_path(path).map_err(|e| format!("{flag}: {e}"))?;
     }
-    super::output::check_distinct(&outputs)?;
+    super::output::check_no_two_alike(&outputs)?;
     if let Some(r) = &args.reference
         && let Some((flag, _)) = outputs.iter().find(|(_, p)| super::output::same_file(p, r))
     {
@@ -124,10 +132,8 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
         .reference
         .as_deref()
         .map(|p| {
-            let img = Image::read_pfm(p).map_err(|e| format!("--reference: {e}"))?;
-            img.check_size(&Image::new(opts.width, opts.height))
-                .map_err(|e| format!("--reference: {e}"))?;
-            Ok::<Image, String>(img)
+            Image::read_reference(p, opts.width, opts.height)
+                .map_err(|e| format!("--reference: {e}"))
         })
         .transpose()?;
     let bar = super::progress::bar(u64::from(opts.height), "rows", quiet);

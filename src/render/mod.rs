@@ -42,11 +42,11 @@ mod scene_file;
 mod wavefront;
 
 pub use camera::Camera;
-pub use image::{Image, ImageError, check_image_path, srgb8};
+pub use image::{Image, ImageError, PFM_HEADER_MAX, PFM_MAX_BYTES, check_image_path, srgb8};
 pub use irradiance::{Irradiance, IrradianceError, IrradianceStrategy};
 pub use material::{Material, MaterialError};
-pub use mesh::MeshError;
+pub use mesh::{MATERIAL_LIBRARY_MAX_BYTES, MESH_BYTES_PER_TRIANGLE, MESH_MAX_BYTES, MeshError};
 pub use options::{LightStrategy, RenderError, RenderOptions};
 pub use renderer::{Render, render};
 pub use scene::{Scene, SceneError, Settings};
-pub use scene_file::{SceneFileError, SceneFileProblem};
+pub use scene_file::{SCENE_FILE_MAX_BYTES, SceneFileError, SceneFileProblem};

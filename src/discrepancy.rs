@@ -100,6 +100,8 @@ pub enum DiscrepancyError {
     },
     /// An unknown kind name.
     UnknownKind(String),
+    /// The working memory ([`working_bytes`]) does not fit in the memory budget.
+    Memory(crate::memory::MemoryError),
 }
 
 impl fmt::Display for DiscrepancyError {
@@ -122,16 +124,29 @@ impl fmt::Display for DiscrepancyError {
                     "unknown discrepancy '{s}'; expected one of CD, WD, MD, L2-star"
                 )
             }
+            DiscrepancyError::Memory(e) => write!(f, "{e}; use fewer points or dimensions"),
         }
     }
 }
 
 impl std::error::Error for DiscrepancyError {}
 
+/// The bytes [`discrepancy`] allocates beside the `n` points of `dim` coordinates it is given:
+/// a transposed copy of them (`8·n·dim`), a table of rows and the per-row sums (`24·n`), and
+/// each thread's products (`8·n` a thread). Saturates instead of overflowing.
+pub fn working_bytes(n: u64, dim: usize) -> u64 {
+    use crate::memory::times;
+    let threads = rayon::current_num_threads().max(1) as u64;
+    times(times(n, dim as u64), 8)
+        .saturating_add(times(n, 24))
+        .saturating_add(times(times(n, threads), 8))
+}
+
 /// The discrepancy `kind` of the points in `points` (row-major, `dim` coordinates each).
 ///
 /// # Errors
-/// [`DiscrepancyError`] for an empty or ragged buffer and for coordinates outside `[0, 1]`.
+/// [`DiscrepancyError`] for an empty or ragged buffer, for coordinates outside `[0, 1]`, and
+/// for working memory that does not fit ([`working_bytes`]).
 pub fn discrepancy(
     points: &[f64],
     dim: usize,
@@ -152,6 +167,11 @@ pub fn discrepancy(
             value: points[k],
         });
     }
+    crate::memory::check(
+        "the discrepancy's working copy of the points",
+        working_bytes((points.len() / dim) as u64, dim),
+    )
+    .map_err(DiscrepancyError::Memory)?;
     let n = (points.len() / dim) as f64;
     let d = dim as i32;
     let rows: Vec<&[f64]> = points.chunks_exact(dim).collect();

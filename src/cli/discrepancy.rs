@@ -50,6 +50,10 @@ pub fn run(args: Args) -> CliResult {
         return Err("--repeat must be at least 1".into());
     }
     let s = p.build()?;
+    let needed = mcint::memory::times(mcint::memory::times(p.samples, p.dim as u64), 8)
+        .saturating_add(mcint::discrepancy::working_bytes(p.samples, p.dim));
+    mcint::memory::check("a discrepancy of these points", needed)
+        .map_err(|e| format!("--samples/--dim: {e}; use fewer points or dimensions"))?;
     let mut points = vec![0.0; p.dim * p.samples as usize];
     s.fill(0, &mut points);
     let mut value = f64::NAN;

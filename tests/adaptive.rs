@@ -5,7 +5,9 @@
 mod common;
 
 use common::coverage_band;
-use mcint::adaptive::{AdaptiveError, AdaptiveMethod, Mapped, Miser, Vegas, VegasMap};
+use mcint::adaptive::{
+    AdaptiveError, AdaptiveMethod, AdaptiveWarning, Mapped, Miser, Vegas, VegasMap,
+};
 use mcint::estimate::{FnIntegrand, Integrator, MeanVar, NonFinitePolicy};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::sampler::SamplerKind;
@@ -225,7 +227,12 @@ fn nonfinite_values_get_the_documented_behaviour() {
         .seed(1)
         .run(&nan_slab)
         .unwrap();
-    assert!(r.nonfinite > 0 && r.warnings.iter().any(|w| w.contains("non-finite")));
+    assert!(
+        r.nonfinite > 0
+            && r.warnings
+                .iter()
+                .any(|w| matches!(w, AdaptiveWarning::NonFinite { .. }))
+    );
     let e = r.outputs[0].estimate;
     // ∫ over x₀ ≤ 0.9 of x₁ = 0.45.
     assert!((e.mean - 0.45).abs() < 6.0 * e.std_error, "{e:?}");
@@ -237,13 +244,21 @@ fn nonfinite_values_get_the_documented_behaviour() {
     let zero = FnIntegrand::new(3, |_: &[f64]| 0.0);
     let r = Vegas::new(4000).warmup(1).iterations(2).run(&zero).unwrap();
     assert_eq!(r.outputs[0].estimate.mean, 0.0);
-    assert!(r.warnings.iter().any(|w| w.contains("left as it was")));
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| matches!(w, AdaptiveWarning::MapNotAdapted { .. }))
+    );
     // An error estimate of 0 says what it means rather than claiming an exact answer.
-    assert!(r.warnings.iter().any(|w| w.contains("constant integrand")));
+    assert!(r.warnings.contains(&AdaptiveWarning::ConstantHypercubes));
     let step = FnIntegrand::new(2, |x: &[f64]| f64::from(u8::from(x[0] < 0.5 && x[1] < 0.5)));
     let m = Miser::new(100_000).run(&step).unwrap();
     assert_eq!(m.outputs[0].estimate.std_error, 0.0);
-    assert!(m.warnings.iter().any(|w| w.contains("constant integrand")));
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| matches!(w, AdaptiveWarning::ConstantRegions { .. }))
+    );
     let increments: Vec<usize> = (0..3).map(|d| r.map.increments(d)).collect();
     let uniform = VegasMap::uniform_axes(&increments).unwrap();
     assert_eq!(r.map, uniform);

@@ -3,6 +3,7 @@
 //! values counted as 0.
 
 use super::error::AdaptiveError;
+use super::warning::AdaptiveWarning;
 use crate::estimate::{BadSample, NonFinitePolicy, PointEstimator};
 
 /// Checks an integrand of `dim` dimensions and `outputs` outputs, adapted to output `adapt_to`.
@@ -57,10 +58,6 @@ pub(crate) fn evaluate(
 }
 
 /// The warning for `nonfinite` values counted as 0, if any.
-pub(crate) fn nonfinite_warning(nonfinite: u64) -> Option<String> {
-    (nonfinite > 0).then(|| {
-        format!(
-            "{nonfinite} non-finite values were counted as 0: the estimate leaves out whatever they stood for"
-        )
-    })
+pub(crate) fn nonfinite_warning(nonfinite: u64) -> Option<AdaptiveWarning> {
+    (nonfinite > 0).then_some(AdaptiveWarning::NonFinite { count: nonfinite })
 }

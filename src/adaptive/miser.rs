@@ -26,6 +26,7 @@
 use super::error::AdaptiveError;
 use super::evaluation::{check_shape, evaluate, nonfinite_warning};
 use super::result::AdaptiveIntegral;
+use super::warning::AdaptiveWarning;
 use super::weighted_average::IterationEstimate;
 use crate::estimate::{MeanVar, NonFinitePolicy, PointEstimator};
 use crate::hash::{splitmix, unit_f64};
@@ -69,7 +70,7 @@ pub struct MiserResult {
     /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Count`]).
     pub nonfinite: u64,
     /// What makes the result doubtful.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<AdaptiveWarning>,
 }
 
 /// A region's box in the unit cube.
@@ -266,10 +267,9 @@ impl Miser {
             .collect();
         let mut warnings = Vec::new();
         if leaves.var[self.adapt_to] == 0.0 {
-            warnings.push(format!(
-                "every one of the {} regions saw a constant integrand: the error estimate 0 only says that no sample saw variation",
-                leaves.regions
-            ));
+            warnings.push(AdaptiveWarning::ConstantRegions {
+                regions: leaves.regions,
+            });
         }
         warnings.extend(nonfinite_warning(leaves.nonfinite));
         Ok(MiserResult {

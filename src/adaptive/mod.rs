@@ -22,6 +22,7 @@ mod miser;
 mod result;
 mod strata;
 mod vegas;
+mod warning;
 mod weighted_average;
 
 pub use error::AdaptiveError;
@@ -32,4 +33,5 @@ pub use miser::{Miser, MiserResult};
 pub use result::{AdaptiveIntegral, MIN_Q};
 pub use strata::NEVAL_FRAC;
 pub use vegas::{MAX_EVALS, MAX_ITERATIONS, Vegas, VegasResult};
+pub use warning::AdaptiveWarning;
 pub use weighted_average::{IterationEstimate, WeightedAverage};

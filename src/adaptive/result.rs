@@ -1,5 +1,6 @@
 //! What an adaptive integration reports for each output.
 
+use super::warning::AdaptiveWarning;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
 use crate::estimate::Estimate;
 use serde::{Deserialize, Serialize};
@@ -64,13 +65,12 @@ impl AdaptiveIntegral {
         self.q < MIN_Q
     }
 
-    /// A warning when the iterations disagree, saying what to do.
-    pub fn warning(&self) -> Option<String> {
-        self.inconsistent().then(|| {
-            format!(
-                "the iterations disagree (χ²/dof = {:.2}, Q = {:.2e}): the weighted average and its error are not trustworthy; discard more warm-up iterations or use more evaluations per iteration",
-                self.chi2_dof, self.q
-            )
-        })
+    /// A warning when the iterations disagree.
+    pub fn warning(&self) -> Option<AdaptiveWarning> {
+        self.inconsistent()
+            .then_some(AdaptiveWarning::Inconsistent {
+                chi2_dof: self.chi2_dof,
+                q: self.q,
+            })
     }
 }

@@ -26,6 +26,7 @@ use super::evaluation::{check_shape, evaluate, nonfinite_warning};
 use super::map::{MAX_INCREMENTS, MapTraining, VegasMap};
 use super::result::AdaptiveIntegral;
 use super::strata::Strata;
+use super::warning::AdaptiveWarning;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
 use crate::estimate::{
     BoxDomain, NonFinitePolicy, PointEstimator, Stop, Weighted, valid_tolerance,
@@ -94,8 +95,9 @@ pub struct VegasResult {
     pub strata: Vec<usize>,
     /// With a tolerance: whether it was met.
     pub stopped: Option<Stop>,
-    /// What makes the result doubtful (iterations that disagree, a map left unadapted).
-    pub warnings: Vec<String>,
+    /// What makes the result doubtful (iterations that disagree, a map left unadapted, error
+    /// estimates of 0).
+    pub warnings: Vec<AdaptiveWarning>,
 }
 
 /// One task's share of an iteration.
@@ -365,10 +367,7 @@ impl Vegas {
             if let Some(training) = &training {
                 let frozen = map.adapt(training, self.alpha);
                 if !frozen.is_empty() && frozen.len() == dim && map.increments(0) > 1 {
-                    warnings.push(format!(
-                        "iteration {}: the adapted output was 0 (or overflowed) at every point, so the map was left as it was",
-                        t + 1
-                    ));
+                    warnings.push(AdaptiveWarning::MapNotAdapted { iteration: t + 1 });
                 }
             }
             if t + 1 >= self.warmup + 2
@@ -395,14 +394,15 @@ impl Vegas {
             .collect();
         warnings.extend(outputs[self.adapt_to].warning());
         let main = &outputs[self.adapt_to];
-        if main.iterations[self.warmup as usize..]
-            .iter()
-            .all(|it| it.std_error == 0.0)
-        {
-            warnings.push(
-                "every hypercube saw a constant integrand in every kept iteration: the error estimate 0 only says that no sample saw variation"
-                    .to_owned(),
-            );
+        let kept = &main.iterations[(self.warmup as usize).min(main.iterations.len())..];
+        let zero = kept.iter().filter(|it| it.std_error == 0.0).count() as u32;
+        if zero == kept.len() as u32 {
+            warnings.push(AdaptiveWarning::ConstantHypercubes);
+        } else if zero > 0 {
+            warnings.push(AdaptiveWarning::ZeroErrorIterations {
+                iterations: zero,
+                kept: kept.len() as u32,
+            });
         }
         warnings.extend(nonfinite_warning(nonfinite));
         Ok(VegasResult {

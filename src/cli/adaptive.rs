@@ -4,7 +4,8 @@ use super::CliResult;
 use super::report::significant;
 use super::tolerance::ToleranceArgs;
 use mcint::adaptive::{
-    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, IterationEstimate, Miser, VegasMap,
+    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, AdaptiveWarning, IterationEstimate, Miser,
+    VegasMap,
 };
 use mcint::estimate::{NonFinitePolicy, PointEstimator, Stop};
 use mcint::name::UnknownName;
@@ -292,7 +293,7 @@ impl Run<'_> {
     fn report(
         &self,
         o: AdaptiveIntegral,
-        (evaluations, nonfinite, warnings): (u64, u64, Vec<String>),
+        (evaluations, nonfinite, warnings): (u64, u64, Vec<AdaptiveWarning>),
         confidence: f64,
         start: std::time::Instant,
     ) -> AdaptiveReport {
@@ -318,7 +319,7 @@ impl Run<'_> {
             regions: None,
             stopped: None,
             nonfinite: (nonfinite > 0).then_some(nonfinite),
-            warnings,
+            warnings: warnings.iter().map(ToString::to_string).collect(),
         }
     }
 }

@@ -47,6 +47,15 @@ pub enum AdaptiveError {
         /// The least that works.
         min: u64,
     },
+    /// More evaluations than [`MAX_EVALS`](super::MAX_EVALS) (per VEGAS iteration, or for a
+    /// whole MISER run).
+    #[error("{evaluations} evaluations: at most {max} (2^40) are supported")]
+    TooManyEvaluations {
+        /// Asked for.
+        evaluations: u64,
+        /// The most.
+        max: u64,
+    },
     /// No iterations, or more than the most.
     #[error("{0} iterations: at least 1 and at most 100000 are needed")]
     Iterations(u32),

@@ -25,7 +25,12 @@
 //! ```
 //!
 //! `α` sets the speed (vegas 0.5, GSL 1.5): 0 freezes the map, larger values adapt faster but
-//! can oscillate.
+//! can oscillate. It is bounded by [`MAX_ALPHA`]: the damping of two increments' shares
+//! `s₁ > s₂` weighs them `(ln(1/s₂)/ln(1/s₁))^α` to one, which for a large `α` gives nearly all
+//! the new increments to the one increment of largest share. Each iteration then shrinks it up
+//! to `N`-fold, and within a few iterations the grid is squeezed to rounding width around one
+//! point and starves the rest of the cube: the 2-D Genz Gaussian of `mcint integrate` is 15σ
+//! off at `α = 8` and gives 2·10⁻¹⁷ ± 10⁻¹⁸ for 0.326 at `α = 10¹⁰`.
 
 use super::error::AdaptiveError;
 use crate::estimate::Proposal;
@@ -35,6 +40,25 @@ use std::path::Path;
 
 /// The most increments on one axis: `2^20`.
 pub const MAX_INCREMENTS: usize = 1 << 20;
+
+/// The largest damping `α` of the map's adaptation: 2, the top of the range vegas documents
+/// and GSL recommends ("typically set between one and two"). Above it the damping stops
+/// damping: the increment of largest share takes nearly every new increment, and the grid
+/// collapses onto one point within a few iterations (see the module docs).
+pub const MAX_ALPHA: f64 = 2.0;
+
+/// Checks a damping `alpha` against `[0, MAX_ALPHA]`.
+pub(crate) fn check_alpha(alpha: f64) -> Result<(), AdaptiveError> {
+    if (0.0..=MAX_ALPHA).contains(&alpha) {
+        Ok(())
+    } else {
+        Err(AdaptiveError::Parameter {
+            name: "alpha",
+            value: alpha,
+            expected: "the map's damping must lie in [0, 2] (vegas uses 0.5, GSL 1.5); above 2 the grid collapses onto one point and the estimate is lost",
+        })
+    }
+}
 
 /// A VEGAS map of `[0, 1)^d` (see the module docs). Serializable as `{"grid": [[x₀, …], …]}`,
 /// validated when read.
@@ -226,7 +250,9 @@ impl VegasMap {
         (i, lo, width)
     }
 
-    /// Adapts the grid to `training` with damping `alpha` (see the module docs). An axis whose
+    /// Adapts the grid to `training` with damping `alpha`, meant to lie in `[0, MAX_ALPHA]`
+    /// (see the module docs: [`Vegas`](super::Vegas) and [`adapt_to_samples`](Self::adapt_to_samples)
+    /// refuse anything else; here a larger value collapses the grid as described). An axis whose
     /// data is all zero, or not finite (squares beyond `f64::MAX`), is left as it is, as is every
     /// axis for `alpha = 0`. Returns the axes left unchanged for lack of usable data.
     ///
@@ -284,7 +310,8 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::SampleLength`] when `xs` is not `d` coordinates per value of `fs` or a
-    /// coordinate lies outside `[0, 1]`, [`AdaptiveError::NonFinite`] for a non-finite value.
+    /// coordinate lies outside `[0, 1]`, [`AdaptiveError::NonFinite`] for a non-finite value,
+    /// [`AdaptiveError::Parameter`] for `alpha` outside `[0, MAX_ALPHA]`.
     pub fn adapt_to_samples(
         &mut self,
         xs: &[f64],
@@ -292,6 +319,7 @@ impl VegasMap {
         alpha: f64,
         iterations: u32,
     ) -> Result<(), AdaptiveError> {
+        check_alpha(alpha)?;
         let d = self.dim();
         if xs.len() != d * fs.len() || xs.iter().any(|x| !(0.0..=1.0).contains(x)) {
             return Err(AdaptiveError::SampleLength {

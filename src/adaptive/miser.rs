@@ -204,10 +204,16 @@ impl Miser {
                 min: 2,
             });
         }
-        if !(2..=super::vegas::MAX_EVALS).contains(&self.evals) {
+        if self.evals < 2 {
             return Err(AdaptiveError::Evaluations {
                 evaluations: self.evals,
                 min: 2,
+            });
+        }
+        if self.evals > super::vegas::MAX_EVALS {
+            return Err(AdaptiveError::TooManyEvaluations {
+                evaluations: self.evals,
+                max: super::vegas::MAX_EVALS,
             });
         }
         let params = [

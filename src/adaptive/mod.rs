@@ -26,7 +26,7 @@ mod warning;
 mod weighted_average;
 
 pub use error::AdaptiveError;
-pub use map::{MAX_INCREMENTS, MapTraining, VegasMap};
+pub use map::{MAX_ALPHA, MAX_INCREMENTS, MapTraining, VegasMap};
 pub use mapped::Mapped;
 pub use method::AdaptiveMethod;
 pub use miser::{Miser, MiserResult};

@@ -23,7 +23,7 @@
 
 use super::error::AdaptiveError;
 use super::evaluation::{check_shape, evaluate, nonfinite_warning};
-use super::map::{MAX_INCREMENTS, MapTraining, VegasMap};
+use super::map::{MAX_INCREMENTS, MapTraining, VegasMap, check_alpha};
 use super::result::AdaptiveIntegral;
 use super::strata::Strata;
 use super::warning::AdaptiveWarning;
@@ -142,7 +142,9 @@ impl Vegas {
         self
     }
 
-    /// Sets the map's damping `alpha ≥ 0` (0: the map does not adapt).
+    /// Sets the map's damping `alpha ∈ [0, MAX_ALPHA]` (0: the map does not adapt; vegas 0.5,
+    /// GSL 1.5). Values above [`MAX_ALPHA`](super::MAX_ALPHA) = 2 are refused: there the map
+    /// collapses onto one point within a few iterations (see [`VegasMap`]'s docs).
     #[must_use]
     pub fn alpha(mut self, alpha: f64) -> Self {
         self.alpha = alpha;
@@ -226,10 +228,16 @@ impl Vegas {
     /// The stratification of a run, after every check of [`check`](Self::check).
     fn layout(&self, dim: usize, outputs: usize) -> Result<Strata, AdaptiveError> {
         check_shape(dim, outputs, self.adapt_to)?;
-        if !(4..=MAX_EVALS).contains(&self.evals) {
+        if self.evals < 4 {
             return Err(AdaptiveError::Evaluations {
                 evaluations: self.evals,
                 min: 4,
+            });
+        }
+        if self.evals > MAX_EVALS {
+            return Err(AdaptiveError::TooManyEvaluations {
+                evaluations: self.evals,
+                max: MAX_EVALS,
             });
         }
         if !(1..=MAX_ITERATIONS).contains(&self.iterations) {
@@ -238,13 +246,7 @@ impl Vegas {
         if self.warmup > MAX_ITERATIONS {
             return Err(AdaptiveError::Warmup(self.warmup));
         }
-        if !(self.alpha >= 0.0 && self.alpha.is_finite()) {
-            return Err(AdaptiveError::Parameter {
-                name: "alpha",
-                value: self.alpha,
-                expected: "the map's damping must be a finite number ≥ 0 (vegas uses 0.5)",
-            });
-        }
+        check_alpha(self.alpha)?;
         if !(0.0..=1.0).contains(&self.beta) {
             return Err(AdaptiveError::Parameter {
                 name: "beta",

@@ -51,7 +51,7 @@ pub struct AdaptiveArgs {
     /// vegas, vegas+: warm-up iterations, adapted to and left out of the estimate.
     #[arg(long, default_value_t = 5, value_name = "K")]
     pub warmup: u32,
-    /// vegas, vegas+: the map's damping (0 freezes the map; vegas 0.5, GSL 1.5).
+    /// vegas, vegas+: the map's damping in [0, 2] (0 freezes the map; vegas 0.5, GSL 1.5).
     #[arg(
         long,
         default_value_t = 0.5,
@@ -154,7 +154,9 @@ fn flagged(e: AdaptiveError) -> String {
     let flag = match &e {
         AdaptiveError::Iterations(_) => "--iterations",
         AdaptiveError::Warmup(_) => "--warmup",
-        AdaptiveError::Evaluations { .. } | AdaptiveError::Memory { .. } => "--evals",
+        AdaptiveError::Evaluations { .. }
+        | AdaptiveError::TooManyEvaluations { .. }
+        | AdaptiveError::Memory { .. } => "--evals",
         AdaptiveError::Increments(_) => "--increments",
         AdaptiveError::Parameter { name: "alpha", .. } => "--alpha",
         AdaptiveError::Parameter { name: "beta", .. } => "--beta",

@@ -1,5 +1,37 @@
 //! Why an adaptive integration could not run.
 
+/// The part of an adaptive run that needs the most memory, for [`AdaptiveError::Memory`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum MemoryPart {
+    /// VEGAS's map and its training sums: increments × dimensions.
+    Map,
+    /// VEGAS's hypercubes: they grow with the evaluations per iteration.
+    Hypercubes,
+    /// Every iteration's estimate of every output: outputs × iterations.
+    Outputs,
+    /// MISER's regions under bisection: dimensions and outputs × the depth of the tree.
+    Regions,
+}
+
+impl MemoryPart {
+    /// What the part is and what makes it smaller.
+    pub fn describe(self) -> &'static str {
+        match self {
+            MemoryPart::Map => {
+                "the map and its training sums (increments × dimensions): use fewer increments"
+            }
+            MemoryPart::Hypercubes => "the hypercubes: use fewer evaluations per iteration",
+            MemoryPart::Outputs => {
+                "every iteration's estimate of every output: use fewer iterations or outputs"
+            }
+            MemoryPart::Regions => {
+                "the regions being bisected (dimensions and outputs × depth): use fewer evaluations"
+            }
+        }
+    }
+}
+
 /// Why an adaptive integration could not run. Messages say what was wrong and what is expected,
 /// in the library's terms.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -21,6 +53,17 @@ pub enum AdaptiveError {
     /// Increments per axis outside `1..=MAX_INCREMENTS`.
     #[error("{0} increments per axis: a map needs between 1 and 1048576")]
     Increments(usize),
+    /// More increments on all axes together than
+    /// [`MAX_MAP_INCREMENTS`](super::MAX_MAP_INCREMENTS).
+    #[error(
+        "a map of {increments} increments on all axes together: at most {max} are supported; use fewer increments per axis"
+    )]
+    MapSize {
+        /// The increments asked for, summed over the axes.
+        increments: u64,
+        /// The most.
+        max: usize,
+    },
     /// A grid that is not finite and strictly increasing from 0 to 1.
     #[error("the grid of axis {axis} must rise strictly from 0 to 1")]
     BadGrid {
@@ -80,15 +123,14 @@ pub enum AdaptiveError {
         /// The integrand's outputs.
         outputs: usize,
     },
-    /// The stratification would not fit in memory.
-    #[error(
-        "{hypercubes} hypercubes need {bytes} bytes, above the 1 GiB limit; use fewer evaluations per iteration"
-    )]
+    /// The run's map, strata, training sums or results would not fit in the memory this
+    /// process may use ([`crate::memory`]).
+    #[error("{source}; most of it is for {}", part.describe())]
     Memory {
-        /// Hypercubes asked for.
-        hypercubes: u64,
-        /// Their bookkeeping.
-        bytes: u64,
+        /// The part of the run that needs the most.
+        part: MemoryPart,
+        /// The bytes needed and left.
+        source: crate::memory::MemoryError,
     },
     /// The integrand returned a non-finite value at this point.
     #[error(

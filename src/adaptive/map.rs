@@ -41,11 +41,28 @@ use std::path::Path;
 /// The most increments on one axis: `2^20`.
 pub const MAX_INCREMENTS: usize = 1 << 20;
 
+/// The most increments of a map on all its axes together: `2^22`, so that a map and its training
+/// sums stay a few hundred MiB at most. It allows the full [`MAX_INCREMENTS`] on
+/// 4 axes, vegas's default 1000 per axis up to 4194 dimensions, and 64 per axis in 65536.
+/// [`Vegas`](super::Vegas) fits its increments per axis under it.
+pub const MAX_MAP_INCREMENTS: usize = 1 << 22;
+
 /// The largest damping `α` of the map's adaptation: 2, the top of the range vegas documents
 /// and GSL recommends ("typically set between one and two"). Above it the damping stops
 /// damping: the increment of largest share takes nearly every new increment, and the grid
 /// collapses onto one point within a few iterations (see the module docs).
 pub const MAX_ALPHA: f64 = 2.0;
+
+/// Checks that the increments of all axes together, `total`, fit [`MAX_MAP_INCREMENTS`].
+fn check_total(total: u64) -> Result<(), AdaptiveError> {
+    if total > MAX_MAP_INCREMENTS as u64 {
+        return Err(AdaptiveError::MapSize {
+            increments: total,
+            max: MAX_MAP_INCREMENTS,
+        });
+    }
+    Ok(())
+}
 
 /// Checks a damping `alpha` against `[0, MAX_ALPHA]`.
 pub(crate) fn check_alpha(alpha: f64) -> Result<(), AdaptiveError> {
@@ -146,7 +163,8 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::Dimension`] for `dim = 0`, [`AdaptiveError::Increments`] for 0 or more
-    /// than [`MAX_INCREMENTS`] increments.
+    /// than [`MAX_INCREMENTS`] increments, [`AdaptiveError::MapSize`] for more than
+    /// [`MAX_MAP_INCREMENTS`] on all axes together.
     pub fn uniform(dim: usize, increments: usize) -> Result<Self, AdaptiveError> {
         if dim == 0 {
             return Err(AdaptiveError::Dimension);
@@ -154,6 +172,7 @@ impl VegasMap {
         if !(1..=MAX_INCREMENTS).contains(&increments) {
             return Err(AdaptiveError::Increments(increments));
         }
+        check_total((dim as u64).saturating_mul(increments as u64))?;
         let axis: Vec<f64> = (0..=increments)
             .map(|i| i as f64 / increments as f64)
             .collect();
@@ -165,6 +184,7 @@ impl VegasMap {
     /// # Errors
     /// As for [`uniform`](Self::uniform).
     pub fn uniform_axes(increments: &[usize]) -> Result<Self, AdaptiveError> {
+        check_total(increments.iter().map(|&n| n as u64).sum())?;
         let mut grid = Vec::with_capacity(increments.len());
         for &n in increments {
             grid.push(Self::uniform(1, n)?.grid.remove(0));
@@ -179,12 +199,19 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::Dimension`] for no axes, [`AdaptiveError::Increments`] for an axis with
-    /// fewer than 2 or more than `MAX_INCREMENTS + 1` nodes, [`AdaptiveError::BadGrid`] for nodes
-    /// that are not finite and strictly increasing from 0 to 1.
+    /// fewer than 2 or more than `MAX_INCREMENTS + 1` nodes, [`AdaptiveError::MapSize`] for
+    /// more than [`MAX_MAP_INCREMENTS`] increments on all axes together,
+    /// [`AdaptiveError::BadGrid`] for nodes that are not finite and strictly increasing from 0
+    /// to 1.
     pub fn from_grid(grid: Vec<Vec<f64>>) -> Result<Self, AdaptiveError> {
         if grid.is_empty() {
             return Err(AdaptiveError::Dimension);
         }
+        check_total(
+            grid.iter()
+                .map(|nodes| nodes.len().saturating_sub(1) as u64)
+                .sum(),
+        )?;
         for (axis, nodes) in grid.iter().enumerate() {
             if !(2..=MAX_INCREMENTS + 1).contains(&nodes.len()) {
                 return Err(AdaptiveError::Increments(nodes.len().saturating_sub(1)));
@@ -291,11 +318,13 @@ impl VegasMap {
     /// nodes are where the old piecewise-uniform density cuts equal shares).
     ///
     /// # Errors
-    /// [`AdaptiveError::Increments`] for 0 or more than [`MAX_INCREMENTS`].
+    /// [`AdaptiveError::Increments`] for 0 or more than [`MAX_INCREMENTS`],
+    /// [`AdaptiveError::MapSize`] for more than [`MAX_MAP_INCREMENTS`] on all axes together.
     pub fn with_increments(&self, increments: usize) -> Result<Self, AdaptiveError> {
         if !(1..=MAX_INCREMENTS).contains(&increments) {
             return Err(AdaptiveError::Increments(increments));
         }
+        check_total((self.dim() as u64).saturating_mul(increments as u64))?;
         let grid = self
             .grid
             .iter()
@@ -507,14 +536,22 @@ impl MapTraining {
     pub fn merged(parts: &[&MapTraining]) -> Option<MapTraining> {
         let (first, rest) = parts.split_first()?;
         let mut all = (*first).clone();
+        all.add_all(rest);
+        Some(all)
+    }
+
+    /// Adds `parts` (of the same map) to these sums, element by element in the order given, in
+    /// parallel over the elements: the same bits as adding them one after another, so that
+    /// merging passes in batches gives the bits of merging them all at once.
+    pub fn add_all(&mut self, parts: &[&MapTraining]) {
         const SPAN: usize = 1024;
-        all.sums
+        self.sums
             .par_chunks_mut(SPAN)
-            .zip(all.counts.par_chunks_mut(SPAN))
+            .zip(self.counts.par_chunks_mut(SPAN))
             .enumerate()
             .for_each(|(c, (sums, counts))| {
                 let at = c * SPAN;
-                for p in rest {
+                for p in parts {
                     for (a, b) in sums.iter_mut().zip(&p.sums[at..]) {
                         *a += b;
                     }
@@ -523,7 +560,12 @@ impl MapTraining {
                     }
                 }
             });
-        Some(all)
+    }
+
+    /// The bytes of the sums and counts of a training of `increments` increments on all axes
+    /// of `dim` axes.
+    pub(crate) fn bytes(increments: u64, dim: usize) -> u64 {
+        crate::memory::times(increments, 16).saturating_add(8 * (dim as u64 + 1))
     }
 
     /// Clears the accumulators, keeping their storage.

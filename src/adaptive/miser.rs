@@ -23,7 +23,7 @@
 //! the tree, and the halves run in parallel (`rayon::join`) and add in a fixed order: the result
 //! is bit-identical for any number of threads.
 
-use super::error::AdaptiveError;
+use super::error::{AdaptiveError, MemoryPart};
 use super::evaluation::{check_shape, evaluate, nonfinite_warning};
 use super::result::AdaptiveIntegral;
 use super::warning::AdaptiveWarning;
@@ -191,11 +191,19 @@ impl Miser {
         (min, self.min_calls_per_bisection.unwrap_or(32 * min))
     }
 
-    /// Checks every parameter against an integrand of `dim` dimensions and `outputs` outputs.
+    /// Checks every parameter against an integrand of `dim` dimensions and `outputs` outputs,
+    /// and that the run fits in memory.
     ///
     /// # Errors
-    /// [`AdaptiveError`] for each parameter outside its range.
+    /// [`AdaptiveError`] for each parameter outside its range, [`AdaptiveError::Memory`] for a
+    /// run that does not fit.
     pub fn check(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
+        self.check_parameters(dim, outputs)?;
+        self.fit_memory(dim, outputs, dim)
+    }
+
+    /// Every check of [`check`](Self::check) but memory.
+    fn check_parameters(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
         check_shape(dim, outputs, self.adapt_to)?;
         let (min, _) = self.calls(dim);
         if min < 2 {
@@ -248,14 +256,51 @@ impl Miser {
         Ok(())
     }
 
+    /// The deepest the bisection tree can grow: a region of `c` evaluations is bisected only
+    /// when `c` is at least `min_calls_per_bisection`, and each half gets at most
+    /// `c − max(min_calls, estimate_frac·c) − min_calls` of them.
+    fn max_depth(&self, dim: usize) -> u64 {
+        let (min, per_bisection) = self.calls(dim);
+        if self.evals < per_bisection.max(1) {
+            return 1;
+        }
+        let by_share = (self.evals as f64 / per_bisection.max(1) as f64).ln()
+            / -(1.0 - self.estimate_frac).ln();
+        let by_calls = self.evals as f64 / (2.0 * min as f64);
+        (by_share.min(by_calls).ceil() as u64).saturating_add(2)
+    }
+
+    /// Checks that the regions being bisected fit in memory: on each thread, every level of
+    /// the tree holds its halves' variance sums, cuts and boxes (`O(d)`) and one half's sums
+    /// per output (`O(k)`).
+    fn fit_memory(&self, dim: usize, k: usize, scratch: usize) -> Result<(), AdaptiveError> {
+        use crate::memory::times;
+        let (d, k) = (dim as u64, k as u64);
+        let per_level = times(d, 88)
+            .saturating_add(times(k, 16))
+            .saturating_add(512);
+        let threads = rayon::current_num_threads().max(1) as u64;
+        let buffers = times(d + k + scratch as u64, 8).saturating_add(times(k, 24));
+        let needed = times(
+            threads,
+            times(self.max_depth(dim), per_level).saturating_add(buffers),
+        )
+        .saturating_add(times(k, 128));
+        crate::memory::check("a MISER run", needed).map_err(|source| AdaptiveError::Memory {
+            part: MemoryPart::Regions,
+            source,
+        })
+    }
+
     /// Runs MISER on a point estimator of the unit cube.
     ///
     /// # Errors
-    /// [`AdaptiveError`]: a parameter outside its range, or a non-finite value under
-    /// [`NonFinitePolicy::Error`].
+    /// [`AdaptiveError`]: a parameter outside its range or a run that does not fit in memory
+    /// (see [`check`](Self::check)), or a non-finite value under [`NonFinitePolicy::Error`].
     pub fn run(&self, est: &(impl PointEstimator + ?Sized)) -> Result<MiserResult, AdaptiveError> {
         let (dim, k) = (est.dim(), est.outputs());
-        self.check(dim, k)?;
+        self.check_parameters(dim, k)?;
+        self.fit_memory(dim, k, est.scratch_len())?;
         let cube = Region {
             lo: vec![0.0; dim],
             hi: vec![1.0; dim],

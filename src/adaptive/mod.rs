@@ -25,8 +25,8 @@ mod vegas;
 mod warning;
 mod weighted_average;
 
-pub use error::AdaptiveError;
-pub use map::{MAX_ALPHA, MAX_INCREMENTS, MapTraining, VegasMap};
+pub use error::{AdaptiveError, MemoryPart};
+pub use map::{MAX_ALPHA, MAX_INCREMENTS, MAX_MAP_INCREMENTS, MapTraining, VegasMap};
 pub use mapped::Mapped;
 pub use method::AdaptiveMethod;
 pub use miser::{Miser, MiserResult};

@@ -16,17 +16,19 @@
 //!
 //! The strata per axis come from the budget as in vegas: `ns = ⌊((1 − neval_frac) N/2)^{1/d}⌋`,
 //! and the first `d′` axes get `ns + 1` where the budget allows, so that `H ≤ (1 − neval_frac)N/2`.
+//!
+//! The map's increments per axis are vegas's `min(N/10, max_increments)`, and at most
+//! [`MAX_MAP_INCREMENTS`]` / d` so that the whole map stays within its bound.
 
-use super::error::AdaptiveError;
+use super::map::MAX_MAP_INCREMENTS;
 
 /// The share of evaluations VEGAS+ redistributes by `σ_h^β` (vegas's `neval_frac`).
 pub const NEVAL_FRAC: f64 = 0.75;
 /// The most evaluations one hypercube gets (vegas's `max_neval_hcube`).
 const MAX_PER_HYPERCUBE: u64 = 50_000;
-/// Bytes of bookkeeping per hypercube: its `σ^β` and its count.
-const BYTES_PER_HYPERCUBE: u64 = 16;
-/// The bookkeeping limit.
-const MEMORY_LIMIT: u64 = 1 << 30;
+/// Bytes of bookkeeping per hypercube during an iteration: its `σ^β`, its count, its new `σ^β`
+/// in its task's list and in the merged one, and its share of the task table.
+pub(crate) const BYTES_PER_HYPERCUBE: u64 = 48;
 
 /// The stratification of `y` space and the evaluation budget of one iteration.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,18 +51,11 @@ pub(crate) struct Strata {
 }
 
 impl Strata {
-    /// The layout for `evals` evaluations per iteration in `dim` dimensions, redistributing for
-    /// `adaptive` (β > 0), with at most `max_increments` map increments per axis (vegas:
-    /// `min(N/10, max_increments)`, at least 1).
-    ///
-    /// # Errors
-    /// [`AdaptiveError::Memory`] when the hypercubes' bookkeeping would pass 1 GiB.
-    pub fn new(
-        dim: usize,
-        evals: u64,
-        adaptive: bool,
-        max_increments: usize,
-    ) -> Result<Self, AdaptiveError> {
+    /// The layout for `evals` evaluations per iteration in `dim ≥ 1` dimensions, redistributing
+    /// for `adaptive` (β > 0), with at most `max_increments` map increments per axis (vegas:
+    /// `min(N/10, max_increments)`, at least 1, and at most `MAX_MAP_INCREMENTS / dim`). Whether
+    /// its bookkeeping fits in memory is the caller's check.
+    pub fn new(dim: usize, evals: u64, adaptive: bool, max_increments: usize) -> Self {
         let neval_frac = if adaptive { NEVAL_FRAC } else { 0.0 };
         let target = ((1.0 - neval_frac) * evals as f64 / 2.0).max(1.0);
         let mut ns = (target.powf(1.0 / dim as f64).floor() as u64).max(1);
@@ -71,7 +66,8 @@ impl Strata {
         let extra = ((target.ln() - dim as f64 * (ns as f64).ln()) / (1.0 + 1.0 / ns as f64).ln())
             .floor()
             .clamp(0.0, dim as f64) as usize;
-        let ni = ((evals / 10) as usize).clamp(1, max_increments.max(1));
+        let cap = max_increments.min(MAX_MAP_INCREMENTS / dim).max(1);
+        let ni = ((evals / 10) as usize).clamp(1, cap);
         let mut per_axis: Vec<usize> = (0..dim)
             .map(|d| if d < extra { ns + 1 } else { ns } as usize)
             .collect();
@@ -79,7 +75,7 @@ impl Strata {
         for (s, inc) in per_axis.iter_mut().zip(&mut increments) {
             if ni >= *s {
                 *inc = ni / *s * *s;
-            } else if *s <= max_increments {
+            } else if *s <= cap {
                 *inc = *s;
             } else {
                 // More strata than increments allowed: strata a multiple of the increments.
@@ -90,17 +86,13 @@ impl Strata {
             .iter()
             .try_fold(1u64, |h, &n| h.checked_mul(n as u64))
             .unwrap_or(u64::MAX);
-        let bytes = hypercubes.saturating_mul(BYTES_PER_HYPERCUBE);
-        if bytes > MEMORY_LIMIT {
-            return Err(AdaptiveError::Memory { hypercubes, bytes });
-        }
         let min_per_cube = if hypercubes == 1 {
             evals
         } else {
             ((1.0 - neval_frac) * evals as f64 / hypercubes as f64) as u64
         }
         .max(2);
-        Ok(Strata {
+        Strata {
             per_axis,
             increments,
             hypercubes,
@@ -108,7 +100,12 @@ impl Strata {
             max_per_cube: MAX_PER_HYPERCUBE.max(min_per_cube),
             neval_frac,
             evals,
-        })
+        }
+    }
+
+    /// The map's increments on all axes together.
+    pub fn total_increments(&self) -> u64 {
+        self.increments.iter().map(|&n| n as u64).sum()
     }
 
     /// Whether evaluations are redistributed by `σ^β`.

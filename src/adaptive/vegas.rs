@@ -10,9 +10,16 @@
 //! combined by their [`WeightedAverage`] after `warmup` iterations are discarded.
 //!
 //! **Reproducibility.** Point `i` of hypercube `h` in iteration `t` is a pure function of
-//! `(seed, t, h, i)`; hypercubes are grouped into tasks of about `TASK_EVALS` evaluations fixed
-//! by the allocation alone, and the tasks' sums and training data merge in task order — the
-//! result is bit-identical for any number of threads.
+//! `(seed, t, h, i)`; hypercubes are grouped into tasks of about `TASK_EVALS` evaluations (or,
+//! for a map of many increments, half as many evaluations as the map has increments, so that a
+//! task's training sums cost less than its evaluations), fixed by the allocation and the map's
+//! size alone, and the tasks' sums and training data merge in task order — the result is
+//! bit-identical for any number of threads.
+//!
+//! **Memory.** Before any evaluation, everything that grows with the inputs — the map and its
+//! training sums (increments × dimensions), the hypercubes' bookkeeping, each task's sums per
+//! output, every iteration's estimates per output — is checked against [`crate::memory`]'s
+//! budget, and tasks run in batches small enough that their training sums fit beside the rest.
 //!
 //! **Robustness.** Non-finite values stop the run with [`AdaptiveError::NonFinite`] naming the
 //! point, or, under [`NonFinitePolicy::Count`], count as 0 and are reported — they never reach
@@ -21,11 +28,11 @@
 //! Vector integrands adapt to one output (`adapt_to`) and report all, with `O(k)` memory per
 //! task: no `k × k` covariance.
 
-use super::error::AdaptiveError;
+use super::error::{AdaptiveError, MemoryPart};
 use super::evaluation::{check_shape, evaluate, nonfinite_warning};
-use super::map::{MAX_INCREMENTS, MapTraining, VegasMap, check_alpha};
+use super::map::{MAX_INCREMENTS, MAX_MAP_INCREMENTS, MapTraining, VegasMap, check_alpha};
 use super::result::AdaptiveIntegral;
-use super::strata::Strata;
+use super::strata::{BYTES_PER_HYPERCUBE, Strata};
 use super::warning::AdaptiveWarning;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
 use crate::estimate::{
@@ -100,6 +107,14 @@ pub struct VegasResult {
     pub warnings: Vec<AdaptiveWarning>,
 }
 
+/// The memory of a run: what it holds throughout, what each task in flight adds, and the part
+/// that needs the most.
+struct Footprint {
+    fixed: u64,
+    per_task: u64,
+    largest: MemoryPart,
+}
+
 /// One task's share of an iteration.
 struct TaskSums {
     sum: Vec<f64>,
@@ -159,7 +174,8 @@ impl Vegas {
         self
     }
 
-    /// Sets the most increments per axis of the map (vegas's `maxinc_axis`).
+    /// Sets the most increments per axis of the map (vegas's `maxinc_axis`); a run uses at most
+    /// [`MAX_MAP_INCREMENTS`]` / d` of them in `d` dimensions.
     #[must_use]
     pub fn max_increments(mut self, increments: usize) -> Self {
         self.max_increments = increments;
@@ -217,15 +233,17 @@ impl Vegas {
     }
 
     /// Checks every parameter against an integrand of `dim` dimensions and `outputs` outputs,
-    /// before any evaluation.
+    /// and that the run fits in memory (see the module docs), before any evaluation.
     ///
     /// # Errors
-    /// [`AdaptiveError`] for each parameter outside its range.
+    /// [`AdaptiveError`] for each parameter outside its range, [`AdaptiveError::Memory`] for a
+    /// run that does not fit.
     pub fn check(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
-        self.layout(dim, outputs).map(|_| ())
+        let strata = self.layout(dim, outputs)?;
+        self.fit_memory(&strata, dim, outputs, dim).map(|_| ())
     }
 
-    /// The stratification of a run, after every check of [`check`](Self::check).
+    /// The stratification of a run, after every check of [`check`](Self::check) but memory.
     fn layout(&self, dim: usize, outputs: usize) -> Result<Strata, AdaptiveError> {
         check_shape(dim, outputs, self.adapt_to)?;
         if self.evals < 4 {
@@ -277,7 +295,92 @@ impl Vegas {
                 expected: "a confidence must lie in (0, 1)",
             });
         }
-        Strata::new(dim, self.evals, self.beta > 0.0, self.max_increments)
+        if dim > MAX_MAP_INCREMENTS {
+            return Err(AdaptiveError::MapSize {
+                increments: dim as u64,
+                max: MAX_MAP_INCREMENTS,
+            });
+        }
+        Ok(Strata::new(
+            dim,
+            self.evals,
+            self.beta > 0.0,
+            self.max_increments,
+        ))
+    }
+
+    /// Evaluations per task: [`TASK_EVALS`], or half the map's increments when the training
+    /// sums of a task would otherwise cost more than its evaluations.
+    fn task_evals(&self, strata: &Strata) -> u64 {
+        if self.alpha > 0.0 {
+            TASK_EVALS.max(strata.total_increments() / 2)
+        } else {
+            TASK_EVALS
+        }
+    }
+
+    /// The memory of a run of this layout on an integrand of `dim` dimensions, `k` outputs and
+    /// `scratch` scratch values per point.
+    fn footprint(&self, strata: &Strata, dim: usize, k: usize, scratch: usize) -> Footprint {
+        use crate::memory::times;
+        let (d, k) = (dim as u64, k as u64);
+        let increments = strata.total_increments();
+        // The grid (8 bytes a node), its lookup table (16 an increment) and, while adapting, a
+        // second table and each axis's weights and new nodes: at most 64 bytes an increment.
+        let map = times(increments + d, 64);
+        let training = MapTraining::bytes(increments, dim);
+        let trained = if self.alpha > 0.0 { training } else { 0 };
+        let hypercubes = times(strata.hypercubes, BYTES_PER_HYPERCUBE);
+        // Every iteration's estimate of every output (kept twice: all, and the kept average),
+        // the iteration's sums, and each output's result.
+        let iterations = u64::from(self.warmup) + u64::from(self.iterations);
+        let outputs = times(k, times(iterations, 32).saturating_add(96));
+        // A task: its training sums, its sums and scratch per output, its point buffers.
+        let per_task = trained
+            .saturating_add(times(k, 64))
+            .saturating_add(times(scratch as u64, 8))
+            .saturating_add(times(d, 48));
+        let fixed = map
+            .saturating_add(trained)
+            .saturating_add(hypercubes)
+            .saturating_add(outputs);
+        let largest = [
+            (
+                map.saturating_add(trained).saturating_add(per_task),
+                MemoryPart::Map,
+            ),
+            (hypercubes, MemoryPart::Hypercubes),
+            (outputs, MemoryPart::Outputs),
+        ]
+        .into_iter()
+        .max_by_key(|p| p.0)
+        .map_or(MemoryPart::Map, |p| p.1);
+        Footprint {
+            fixed,
+            per_task,
+            largest,
+        }
+    }
+
+    /// Checks the run's memory against the budget; returns how many tasks may run at once.
+    fn fit_memory(
+        &self,
+        strata: &Strata,
+        dim: usize,
+        k: usize,
+        scratch: usize,
+    ) -> Result<usize, AdaptiveError> {
+        let f = self.footprint(strata, dim, k, scratch);
+        let needed = f.fixed.saturating_add(f.per_task);
+        crate::memory::check("a VEGAS run", needed).map_err(|source| AdaptiveError::Memory {
+            part: f.largest,
+            source,
+        })?;
+        let spare = crate::memory::budget().bytes.saturating_sub(f.fixed) / 2;
+        let most = 4 * rayon::current_num_threads().max(1);
+        Ok(usize::try_from(spare / f.per_task.max(1))
+            .unwrap_or(usize::MAX)
+            .clamp(1, most))
     }
 
     /// `∫ f` over a box by VEGAS in the box's unit-cube coordinates.
@@ -298,11 +401,13 @@ impl Vegas {
     /// Runs VEGAS on a point estimator of the unit cube.
     ///
     /// # Errors
-    /// [`AdaptiveError`]: a parameter outside its range (see [`check`](Self::check)), or a
-    /// non-finite value under [`NonFinitePolicy::Error`].
+    /// [`AdaptiveError`]: a parameter outside its range or a run that does not fit in memory
+    /// (see [`check`](Self::check)), or a non-finite value under [`NonFinitePolicy::Error`].
     pub fn run(&self, est: &(impl PointEstimator + ?Sized)) -> Result<VegasResult, AdaptiveError> {
         let (dim, k) = (est.dim(), est.outputs());
         let strata = self.layout(dim, k)?;
+        let in_flight = self.fit_memory(&strata, dim, k, est.scratch_len())?;
+        let task_evals = self.task_evals(&strata);
         let mut map = match &self.map {
             Some(m) => resized(m, &strata.increments)?,
             None => VegasMap::uniform_axes(&strata.increments)?,
@@ -320,27 +425,37 @@ impl Vegas {
         let total = self.warmup + self.iterations;
         for t in 0..total {
             let n = strata.allocate(&sigf, sum_sigf, &mut counts);
-            let tasks = task_ranges(&counts);
+            let tasks = task_ranges(&counts, task_evals);
             let key = root.child(u64::from(t));
-            let parts: Vec<Result<TaskSums, AdaptiveError>> = tasks
-                .par_iter()
-                .map(|&(a, b)| self.task(est, &map, &strata, &counts, key, a..b))
-                .collect();
-            let parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
-            // Merge in task order: the same bits for any number of threads.
+            // Tasks run in batches that fit in memory and merge in task order: the same bits
+            // for any number of threads and any batch size.
             let mut sum = vec![0.0; k];
             let mut var = vec![0.0; k];
-            let trainings: Vec<&MapTraining> =
-                parts.iter().filter_map(|p| p.training.as_ref()).collect();
-            let training = MapTraining::merged(&trainings);
-            let mut new_sigf = Vec::with_capacity(h);
-            for p in &parts {
-                for j in 0..k {
-                    sum[j] += p.sum[j];
-                    var[j] += p.var[j];
+            let mut training: Option<MapTraining> = None;
+            let mut new_sigf = Vec::with_capacity(if strata.redistributes() { h } else { 0 });
+            for batch in tasks.chunks(in_flight) {
+                let parts: Vec<Result<TaskSums, AdaptiveError>> = batch
+                    .par_iter()
+                    .map(|&(a, b)| self.task(est, &map, &strata, &counts, key, a..b))
+                    .collect();
+                let mut parts = parts.into_iter().collect::<Result<Vec<_>, _>>()?;
+                let mut trainings = parts.iter_mut().filter_map(|p| p.training.take());
+                if training.is_none() {
+                    training = trainings.next();
                 }
-                new_sigf.extend_from_slice(&p.sigf);
-                nonfinite += p.nonfinite;
+                let rest: Vec<MapTraining> = trainings.collect();
+                if let Some(t) = &mut training {
+                    t.add_all(&rest.iter().collect::<Vec<_>>());
+                }
+                drop(rest);
+                for p in &parts {
+                    for j in 0..k {
+                        sum[j] += p.sum[j];
+                        var[j] += p.var[j];
+                    }
+                    new_sigf.extend_from_slice(&p.sigf);
+                    nonfinite += p.nonfinite;
+                }
             }
             evaluations += n;
             if t < self.warmup {
@@ -509,14 +624,14 @@ impl Vegas {
     }
 }
 
-/// Groups hypercubes into consecutive ranges of at least `TASK_EVALS` evaluations (the last may
+/// Groups hypercubes into consecutive ranges of at least `task_evals` evaluations (the last may
 /// hold fewer): fixed by the allocation, whatever the number of threads.
-fn task_ranges(counts: &[u64]) -> Vec<(usize, usize)> {
+fn task_ranges(counts: &[u64], task_evals: u64) -> Vec<(usize, usize)> {
     let mut ranges = Vec::new();
     let (mut start, mut acc) = (0, 0);
     for (h, &c) in counts.iter().enumerate() {
         acc += c;
-        if acc >= TASK_EVALS {
+        if acc >= task_evals {
             ranges.push((start, h + 1));
             (start, acc) = (h + 1, 0);
         }

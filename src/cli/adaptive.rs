@@ -4,8 +4,8 @@ use super::CliResult;
 use super::report::significant;
 use super::tolerance::ToleranceArgs;
 use mcint::adaptive::{
-    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, AdaptiveWarning, IterationEstimate, Miser,
-    VegasMap,
+    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, AdaptiveWarning, IterationEstimate,
+    MemoryPart, Miser, VegasMap,
 };
 use mcint::estimate::{NonFinitePolicy, PointEstimator, Stop};
 use mcint::name::UnknownName;
@@ -154,10 +154,13 @@ fn flagged(e: AdaptiveError) -> String {
     let flag = match &e {
         AdaptiveError::Iterations(_) => "--iterations",
         AdaptiveError::Warmup(_) => "--warmup",
-        AdaptiveError::Evaluations { .. }
-        | AdaptiveError::TooManyEvaluations { .. }
-        | AdaptiveError::Memory { .. } => "--evals",
-        AdaptiveError::Increments(_) => "--increments",
+        AdaptiveError::Evaluations { .. } | AdaptiveError::TooManyEvaluations { .. } => "--evals",
+        AdaptiveError::Memory { part, .. } => match part {
+            MemoryPart::Map => "--increments",
+            MemoryPart::Outputs => "--iterations",
+            _ => "--evals",
+        },
+        AdaptiveError::Increments(_) | AdaptiveError::MapSize { .. } => "--increments",
         AdaptiveError::Parameter { name: "alpha", .. } => "--alpha",
         AdaptiveError::Parameter { name: "beta", .. } => "--beta",
         AdaptiveError::Tolerance { .. } => "--abs-tol/--rel-tol",

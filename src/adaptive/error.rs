@@ -152,7 +152,11 @@ pub enum AdaptiveError {
         /// The relative tolerance.
         rel: f64,
     },
-    /// A map file could not be read, or is not a valid map.
+    /// A map file could not be read: missing, a folder, or larger than
+    /// [`MAX_MAP_FILE_BYTES`](super::MAX_MAP_FILE_BYTES).
+    #[error(transparent)]
+    MapInput(#[from] crate::io::InputError),
+    /// A map file is not a valid map.
     #[error("cannot read the map {}: {reason}", path.display())]
     MapFile {
         /// The file.

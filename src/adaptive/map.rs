@@ -41,11 +41,19 @@ use std::path::Path;
 /// The most increments on one axis: `2^20`.
 pub const MAX_INCREMENTS: usize = 1 << 20;
 
-/// The most increments of a map on all its axes together: `2^22`, so that a map and its training
-/// sums stay a few hundred MiB at most. It allows the full [`MAX_INCREMENTS`] on
+/// The most increments of a map on all its axes together: `2^22`, so that a map, its training
+/// sums and its file stay a few hundred MiB at most. It allows the full [`MAX_INCREMENTS`] on
 /// 4 axes, vegas's default 1000 per axis up to 4194 dimensions, and 64 per axis in 65536.
 /// [`Vegas`](super::Vegas) fits its increments per axis under it.
 pub const MAX_MAP_INCREMENTS: usize = 1 << 22;
+
+/// The largest map file [`VegasMap::read`] accepts: 64 bytes per increment of the largest map
+/// ([`MAX_MAP_INCREMENTS`]), 256 MiB. A node takes at most 24 bytes in the JSON that
+/// [`VegasMap::write`] makes (`2.2250738585072014e-308,`), and each axis at most 10 more
+/// (`[0.0,` … `1.0],`) over at least one increment: 34 bytes per increment, so the limit leaves
+/// room for pretty-printing and hand editing, while anything larger (`/dev/zero`, a wrong file)
+/// is refused after reading no more than this.
+pub const MAX_MAP_FILE_BYTES: u64 = 64 * MAX_MAP_INCREMENTS as u64;
 
 /// The largest damping `α` of the map's adaptation: 2, the top of the range vegas documents
 /// and GSL recommends ("typically set between one and two"). Above it the damping stops
@@ -389,17 +397,19 @@ impl VegasMap {
         Ok(())
     }
 
-    /// Reads a map written by [`write`](Self::write), checking it.
+    /// Reads a map written by [`write`](Self::write), checking it. Files above
+    /// [`MAX_MAP_FILE_BYTES`] are refused once that much is read (a device such as `/dev/zero`
+    /// included), before any parsing.
     ///
     /// # Errors
-    /// [`AdaptiveError::MapFile`] when the file cannot be read or is not a valid map.
+    /// [`AdaptiveError::MapInput`] when the file cannot be read or is too large,
+    /// [`AdaptiveError::MapFile`] when it is not a valid map.
     pub fn read(path: &Path) -> Result<Self, AdaptiveError> {
-        let fail = |reason: String| AdaptiveError::MapFile {
+        let text = crate::io::read_input_text(path, MAX_MAP_FILE_BYTES)?;
+        serde_json::from_str(&text).map_err(|e| AdaptiveError::MapFile {
             path: path.to_owned(),
-            reason,
-        };
-        let text = std::fs::read_to_string(path).map_err(|e| fail(e.to_string()))?;
-        serde_json::from_str(&text).map_err(|e| fail(e.to_string()))
+            reason: e.to_string(),
+        })
     }
 
     /// `y` with `x(y) = x` on axis `d`.

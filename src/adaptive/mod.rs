@@ -26,7 +26,9 @@ mod warning;
 mod weighted_average;
 
 pub use error::{AdaptiveError, MemoryPart};
-pub use map::{MAX_ALPHA, MAX_INCREMENTS, MAX_MAP_INCREMENTS, MapTraining, VegasMap};
+pub use map::{
+    MAX_ALPHA, MAX_INCREMENTS, MAX_MAP_FILE_BYTES, MAX_MAP_INCREMENTS, MapTraining, VegasMap,
+};
 pub use mapped::Mapped;
 pub use method::AdaptiveMethod;
 pub use miser::{Miser, MiserResult};

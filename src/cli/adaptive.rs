@@ -164,7 +164,9 @@ fn flagged(e: AdaptiveError) -> String {
         AdaptiveError::Parameter { name: "alpha", .. } => "--alpha",
         AdaptiveError::Parameter { name: "beta", .. } => "--beta",
         AdaptiveError::Tolerance { .. } => "--abs-tol/--rel-tol",
-        AdaptiveError::MapDimension { .. } | AdaptiveError::MapFile { .. } => "--map-in",
+        AdaptiveError::MapDimension { .. }
+        | AdaptiveError::MapFile { .. }
+        | AdaptiveError::MapInput(_) => "--map-in",
         AdaptiveError::Write(_) => "--map-out",
         _ => return e.to_string(),
     };

@@ -531,7 +531,8 @@ fn studies_set_adaptive_methods_beside_the_designs() {
     let est = FnIntegrand::new(3, |x: &[f64]| f.eval(x));
     let study = ConvergenceStudy::new(vec![SamplerKind::Uniform.design()], 1024, 8192, 8, 0)
         .unwrap()
-        .with_methods(AdaptiveMethod::ALL.to_vec());
+        .with_methods(AdaptiveMethod::ALL.to_vec())
+        .unwrap();
     let curves = study.run(&est, exact, true, || {}).unwrap();
     let names: Vec<&str> = curves.iter().map(|c| c.sampler.as_str()).collect();
     assert_eq!(names, ["uniform", "vegas", "vegas+", "miser"]);

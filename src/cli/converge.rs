@@ -128,11 +128,12 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         args.replicates,
         args.seed,
     )
-    .map(|s| s.with_methods(args.methods.methods.clone()))
+    .and_then(|s| s.with_methods(args.methods.methods.clone()))
     .map_err(|e| {
         let flag = match e {
             ConvergenceError::Replicates(_) => "--replicates",
-            ConvergenceError::NoDesigns => "--samplers",
+            ConvergenceError::NoDesigns | ConvergenceError::DuplicateDesign(_) => "--samplers",
+            ConvergenceError::DuplicateMethod(_) => "--methods",
             _ => "--min-samples/--max-samples",
         };
         format!("{flag}: {e}")

@@ -5,7 +5,7 @@ use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::adaptive::AdaptiveMethod;
 use mcint::experiment::problem::Problem;
-use mcint::experiment::variance::{VarianceError, VarianceRow, variance_table};
+use mcint::experiment::variance::{VarianceError, VarianceRow, check_methods, variance_table};
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -98,6 +98,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     if let Some(p) = &args.csv {
         super::output::check_distinct(&[("--csv", p)])?;
     }
+    check_methods(&args.methods.methods).map_err(|e| format!("--methods: {e}"))?;
     let problem = args.problem.resolve(given)?;
     let rows = table(
         &problem,
@@ -110,7 +111,9 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     .map_err(|e| match e.downcast_ref::<VarianceError>() {
         Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
         Some(VarianceError::Evaluations(_)) => format!("--samples: {e}").into(),
-        Some(VarianceError::Adaptive(_)) => format!("--methods: {e}").into(),
+        Some(VarianceError::Adaptive(_) | VarianceError::DuplicateMethod(_)) => {
+            format!("--methods: {e}").into()
+        }
         _ => e,
     })?;
     if args.output.json {

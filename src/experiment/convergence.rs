@@ -60,6 +60,12 @@ pub enum ConvergenceError {
     /// No designs.
     #[error("at least one sampler (design) is needed")]
     NoDesigns,
+    /// Two designs of the same label: two curves under one name.
+    #[error("{0} is listed twice: each curve needs its own name; list each sampler once")]
+    DuplicateDesign(String),
+    /// An adaptive method listed twice, or under a design's label.
+    #[error("{0} is listed twice: each curve needs its own name; list each method once")]
+    DuplicateMethod(AdaptiveMethod),
     /// An integration failed (or a design of the study cannot be built).
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
@@ -195,7 +201,7 @@ impl ConvergenceStudy {
     ///
     /// # Errors
     /// [`ConvergenceError`] for an empty or inverted range, a replicate count outside
-    /// `2..=MAX_STUDY_REPLICATES`, no designs.
+    /// `2..=MAX_STUDY_REPLICATES`, no designs, two designs of one label.
     pub fn new(
         designs: Vec<Arc<dyn Design>>,
         min_samples: u64,
@@ -215,6 +221,11 @@ impl ConvergenceStudy {
         if designs.is_empty() {
             return Err(ConvergenceError::NoDesigns);
         }
+        for (k, d) in designs.iter().enumerate() {
+            if designs[..k].iter().any(|e| e.label() == d.label()) {
+                return Err(ConvergenceError::DuplicateDesign(d.label()));
+            }
+        }
         Ok(ConvergenceStudy {
             designs,
             methods: Vec::new(),
@@ -226,10 +237,18 @@ impl ConvergenceStudy {
     }
 
     /// Adds curves of adaptive methods beside the designs.
-    #[must_use]
-    pub fn with_methods(mut self, methods: Vec<AdaptiveMethod>) -> Self {
+    ///
+    /// # Errors
+    /// [`ConvergenceError::DuplicateMethod`] for a method listed twice (or named like a
+    /// design): its two curves would share one name.
+    pub fn with_methods(mut self, methods: Vec<AdaptiveMethod>) -> Result<Self, ConvergenceError> {
+        for (k, m) in methods.iter().enumerate() {
+            if methods[..k].contains(m) || self.designs.iter().any(|d| d.label() == m.name()) {
+                return Err(ConvergenceError::DuplicateMethod(*m));
+            }
+        }
         self.methods = methods;
-        self
+        Ok(self)
     }
 
     /// The designs.

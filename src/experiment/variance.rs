@@ -102,6 +102,12 @@ pub enum VarianceError {
     /// Fewer than 4 evaluations per estimate.
     #[error("a variance table needs at least 4 evaluations per estimate (got {0})")]
     Evaluations(u64),
+    /// Two designs of the same label: two rows under one name.
+    #[error("{0} is listed twice: each row needs its own name; list each sampler once")]
+    DuplicateDesign(String),
+    /// An adaptive method listed twice.
+    #[error("{0} is listed twice: each row needs its own name; list each method once")]
+    DuplicateMethod(AdaptiveMethod),
     /// A design cannot be built, or an evaluation failed.
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
@@ -135,6 +141,20 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
     }
 }
 
+/// Checks that no adaptive method is listed twice (its two rows would share one name): what
+/// [`variance_table`] checks first, for callers that want to know before other work.
+///
+/// # Errors
+/// [`VarianceError::DuplicateMethod`].
+pub fn check_methods(adaptive: &[AdaptiveMethod]) -> Result<(), VarianceError> {
+    for (k, m) in adaptive.iter().enumerate() {
+        if adaptive[..k].contains(m) {
+            return Err(VarianceError::DuplicateMethod(*m));
+        }
+    }
+    Ok(())
+}
+
 /// The variance table of `est` (output 0, exact value `exact`) at `evaluations` evaluations
 /// per estimate with `replicates` replicates: each of `designs` plain, then iid uniform points
 /// with antithetic pairs and with the control variate, then each of `adaptive` (its row's
@@ -143,8 +163,9 @@ impl<E: PointEstimator + ?Sized> PointEstimator for LinearControl<'_, E> {
 ///
 /// # Errors
 /// [`VarianceError`]: a replicate count outside `2..=MAX_STUDY_REPLICATES`, fewer than 4
-/// evaluations, a sampler that cannot be built at this size (checked before any work; the
-/// stratified one uses the largest `m^d` not above it), or a failing evaluation.
+/// evaluations, a design or method listed twice, a sampler that cannot be built at this size
+/// (checked before any work; the stratified one uses the largest `m^d` not above it), or a
+/// failing evaluation.
 pub fn variance_table(
     est: &(impl PointEstimator + ?Sized),
     exact: f64,
@@ -164,6 +185,12 @@ pub fn variance_table(
     if designs.is_empty() {
         return Err(VarianceError::NoDesigns);
     }
+    for (k, d) in designs.iter().enumerate() {
+        if designs[..k].iter().any(|e| e.label() == d.label()) {
+            return Err(VarianceError::DuplicateDesign(d.label()));
+        }
+    }
+    check_methods(adaptive)?;
     let mut methods: Vec<(Arc<dyn Design>, Method)> =
         designs.iter().map(|d| (d.clone(), Method::Plain)).collect();
     methods.push((SamplerKind::Uniform.design(), Method::Antithetic));

@@ -5,7 +5,8 @@ use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
-use mcint::experiment::problem::Problem;
+use mcint::experiment::problem::{Problem, ProblemError, ProblemKind};
+use mcint::plot::PlotError;
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -52,6 +53,9 @@ struct Output<'a> {
     problem: &'a str,
     exact: f64,
     samplers: &'a [SamplerCurve],
+    /// Every warning in words: a plot that could not be drawn.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 /// Checks the plot and CSV paths before any work: shared with the demo.
@@ -62,11 +66,12 @@ pub fn check_outputs(out: &Path, csv: Option<&Path>) -> CliResult {
     super::output::check_distinct(&outputs)
 }
 
-/// Runs a study and writes its plot (and CSV): shared with the demo.
+/// Runs a study and writes its CSV: shared with the demo. A study whose errors are neither
+/// positive nor all 0 anywhere (they overflow) has nothing to report and is an error, before
+/// any file is written.
 pub fn study(
     problem: &Problem,
     study: &ConvergenceStudy,
-    out: &Path,
     csv: Option<&Path>,
     quiet: bool,
 ) -> Result<Vec<SamplerCurve>, Box<dyn std::error::Error>> {
@@ -78,12 +83,41 @@ pub fn study(
         || bar.inc(1),
     )?;
     bar.finish_and_clear();
-    let title = format!("{}: RMSE against N", problem.name);
-    super::figures::convergence_plot(out, &title, &curves)?;
+    let rmse = || curves.iter().flat_map(|c| &c.rows).map(|r| r.rmse);
+    if !rmse().any(|e| e.is_finite() && e > 0.0) && !rmse().all(|e| e == 0.0) {
+        return Err(format!(
+            "--problem: no RMSE of {} is a finite number: its errors overflow, so there is nothing to report or plot",
+            problem.name
+        )
+        .into());
+    }
     if let Some(path) = csv {
         super::output::write_csv(path, &records(&curves))?;
     }
     Ok(curves)
+}
+
+/// Why the study's plot at `out` is not drawn, if it is not: a study with nothing a log-log
+/// plot can show (every RMSE 0: every estimate exact) gets a warning saying so instead of an
+/// error that would lose its results.
+pub fn unplottable(curves: &[SamplerCurve], out: &Path) -> Option<String> {
+    let drawable = curves
+        .iter()
+        .flat_map(|c| &c.rows)
+        .any(|r| (1e-300..=1e300).contains(&r.rmse));
+    (!drawable).then(|| {
+        format!(
+            "{} was not written: no RMSE is positive (every estimate was exact), so a log-log plot has nothing to show",
+            out.display()
+        )
+    })
+}
+
+/// Writes the study's plot: after its results are out, and only where [`unplottable`] says
+/// nothing.
+pub fn plot(problem: &Problem, curves: &[SamplerCurve], out: &Path) -> Result<(), PlotError> {
+    let title = format!("{}: RMSE against N", problem.name);
+    super::figures::convergence_plot(out, &title, curves)
 }
 
 /// The fitted slopes beside theory, one line per sampler.
@@ -140,26 +174,33 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     })?;
     check_outputs(&args.out, args.csv.as_deref())?;
     let problem = args.problem.resolve(given)?;
-    let curves = study(
-        &problem,
-        &study_design,
-        &args.out,
-        args.csv.as_deref(),
-        quiet,
-    )
-    .map_err(|e| match e.downcast_ref::<ConvergenceError>() {
-        Some(
-            ConvergenceError::TooFewSizes { .. }
-            | ConvergenceError::Integrate(IntegrateError::Sampler(_))
-            | ConvergenceError::Adaptive(_),
-        ) => format!("--min-samples/--max-samples: {e}").into(),
-        _ => e,
+    problem.check_varies().map_err(|e: ProblemError| {
+        let flag = if args.problem.problem == ProblemKind::Pixel {
+            "--pixel"
+        } else {
+            "--problem"
+        };
+        format!("{flag}: {e}")
     })?;
+    let curves = study(&problem, &study_design, args.csv.as_deref(), quiet).map_err(|e| {
+        match e.downcast_ref::<ConvergenceError>() {
+            Some(
+                ConvergenceError::TooFewSizes { .. }
+                | ConvergenceError::Integrate(IntegrateError::Sampler(_))
+                | ConvergenceError::Adaptive(_),
+            ) => format!("--min-samples/--max-samples: {e}").into(),
+            _ => e,
+        }
+    })?;
+    // The results are out (CSV written, table or JSON printed) before the plot is tried.
+    let skipped = unplottable(&curves, &args.out);
+    let notes: Vec<String> = skipped.iter().cloned().collect();
     if args.output.json {
         let out = Output {
             problem: &problem.name,
             exact: problem.exact,
             samplers: &curves,
+            warnings: notes,
         };
         println!("{}", serde_json::to_string(&out)?);
     } else {
@@ -185,11 +226,23 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
                 "\n(where samples differ from the N asked for: stratified uses the largest m^{dim} not above it, VEGAS whole iterations of N/15; the fits and theory use the N shown)"
             );
         }
-        if !quiet {
-            println!("\nwrote {}", args.out.display());
-            if let Some(p) = &args.csv {
-                println!("wrote {}", p.display());
-            }
+        if !notes.is_empty() {
+            println!();
+        }
+        for w in &notes {
+            println!("warning: {w}");
+        }
+    }
+    if skipped.is_none() {
+        plot(&problem, &curves, &args.out)?;
+    }
+    if !quiet && !args.output.json {
+        println!();
+        if skipped.is_none() {
+            println!("wrote {}", args.out.display());
+        }
+        if let Some(p) = &args.csv {
+            println!("wrote {}", p.display());
         }
     }
     Ok(())

@@ -84,8 +84,13 @@ fn convergence(args: &Args, quiet: bool) -> Written {
         let png = args.out.join(format!("{file}.png"));
         let csv = args.out.join(format!("{file}.csv"));
         println!("\nconvergence, {} (32 replicates per N):\n", p.name);
-        let curves = converge::study(&p, &study, &png, Some(&csv), quiet)?;
+        let curves = converge::study(&p, &study, Some(&csv), quiet)?;
         converge::print_slopes(&curves);
+        let skipped = converge::unplottable(&curves, &png);
+        match &skipped {
+            Some(w) => println!("warning: {w}"),
+            None => converge::plot(&p, &curves, &png)?,
+        }
         written.extend([png, csv]);
     }
     Ok(written)

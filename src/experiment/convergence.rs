@@ -406,7 +406,7 @@ impl ConvergenceStudy {
                 rows.push(ConvergenceRow {
                     requested,
                     samples: n,
-                    rmse: (reps.iter().map(|(e, _)| e * e).sum::<f64>() / r).sqrt(),
+                    rmse: root_mean_square(reps.iter().map(|(e, _)| *e)),
                     mean_std_error: reps.iter().map(|(_, s)| s).sum::<f64>() / r,
                 });
             }
@@ -430,6 +430,18 @@ struct Curve {
     theory: Option<f64>,
     /// `(requested, used)` per point.
     sizes: Vec<(u64, u64)>,
+}
+
+/// `√(mean of e²)` over `errors`, without overflow: where the plain sum of squares overflows
+/// (errors beyond 10¹⁵⁴) or underflows to 0, the errors are first divided by the largest.
+pub(crate) fn root_mean_square(errors: impl Iterator<Item = f64> + Clone) -> f64 {
+    let n = errors.clone().count() as f64;
+    let plain = (errors.clone().map(|e| e * e).sum::<f64>() / n).sqrt();
+    let largest = errors.clone().fold(0.0f64, |m, e| m.max(e.abs()));
+    if (plain.is_finite() && plain > 0.0) || largest == 0.0 || !largest.is_finite() {
+        return plain;
+    }
+    largest * (errors.map(|e| (e / largest).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 /// Where the adaptive methods' streams start among the children of the study's seed.
@@ -465,4 +477,28 @@ pub fn fit_log_log(rows: &[ConvergenceRow]) -> (f64, f64, f64) {
         f64::NAN
     };
     (slope, se, intercept)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::root_mean_square;
+
+    #[test]
+    fn root_mean_squares_neither_overflow_nor_underflow() {
+        let rms = |v: &[f64]| root_mean_square(v.iter().copied());
+        assert_eq!(rms(&[3.0, -4.0]), 12.5f64.sqrt());
+        let big = rms(&[3e200, 4e200]);
+        assert!(
+            (big / (12.5f64.sqrt() * 1e200) - 1.0).abs() < 1e-15,
+            "{big}"
+        );
+        let small = rms(&[3e-200, 4e-200]);
+        assert!(
+            (small / (12.5f64.sqrt() * 1e-200) - 1.0).abs() < 1e-15,
+            "{small}"
+        );
+        assert_eq!(rms(&[0.0, 0.0]), 0.0);
+        assert_eq!(rms(&[f64::INFINITY, 1.0]), f64::INFINITY);
+        assert!(rms(&[f64::NAN, 1.0]).is_nan());
+    }
 }

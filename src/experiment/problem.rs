@@ -84,6 +84,26 @@ pub struct Problem {
     pub closed_form: bool,
     /// Whether the integrand is smooth (for the theoretical rates).
     pub smooth: bool,
+    /// Whether the integrand is known to take one value over the whole cube (a pixel that no
+    /// shape touches, or one a shape covers): every estimate is then exact.
+    pub constant: bool,
+}
+
+impl Problem {
+    /// Checks, before any work, that a study of errors can measure something: a constant
+    /// integrand gives an error of 0 at every N, a curve that no log-log plot can show.
+    ///
+    /// # Errors
+    /// [`ProblemError::Constant`].
+    pub fn check_varies(&self) -> Result<(), ProblemError> {
+        if self.constant {
+            return Err(ProblemError::Constant {
+                name: self.name.clone(),
+                value: self.exact,
+            });
+        }
+        Ok(())
+    }
 }
 
 impl std::fmt::Debug for Problem {
@@ -93,6 +113,7 @@ impl std::fmt::Debug for Problem {
             .field("exact", &self.exact)
             .field("closed_form", &self.closed_form)
             .field("smooth", &self.smooth)
+            .field("constant", &self.constant)
             .finish_non_exhaustive()
     }
 }
@@ -127,6 +148,16 @@ pub enum ProblemError {
     /// The reference estimate failed.
     #[error("computing the reference value: {0}")]
     Reference(#[from] IntegrateError),
+    /// The integrand is constant: every estimate is exact, so there is no error to study.
+    #[error(
+        "{name} is {value} everywhere: every estimate is exact and its error 0 at every N, so there is no convergence to measure or plot; choose a problem that varies (for a pixel, one on a shape's edge such as 21,20)"
+    )]
+    Constant {
+        /// The problem.
+        name: String,
+        /// Its one value.
+        value: f64,
+    },
 }
 
 impl ProblemSpec {
@@ -136,6 +167,7 @@ impl ProblemSpec {
     /// # Errors
     /// [`ProblemError`].
     pub fn resolve(&self) -> Result<Problem, ProblemError> {
+        let mut constant = false;
         let (name, estimator, exact, smooth): (String, Box<dyn PointEstimator>, Option<f64>, bool) =
             match self {
                 ProblemSpec::Pi => (
@@ -155,6 +187,8 @@ impl ProblemSpec {
                         });
                     }
                     let pixel = scene.pixel(i, j);
+                    // Coverage 0 or 1: no edge crosses the pixel.
+                    constant = pixel.exact() == 0.0 || pixel.exact() == 1.0;
                     (
                         format!("edge-scene pixel ({i}, {j})"),
                         Box::new(pixel),
@@ -191,6 +225,7 @@ impl ProblemSpec {
             exact,
             closed_form,
             smooth,
+            constant,
         })
     }
 }

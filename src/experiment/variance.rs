@@ -12,7 +12,7 @@
 //! Replicates run in parallel, one task each, with independent seeds: results do not depend on
 //! the number of threads.
 
-use super::convergence::MAX_STUDY_REPLICATES;
+use super::convergence::{MAX_STUDY_REPLICATES, root_mean_square};
 use crate::adaptive::{AdaptiveError, AdaptiveMethod};
 use crate::estimate::{
     Antithetic, BadSample, ControlVariate, IntegrateError, Integrator, MeanVar, NonFinitePolicy,
@@ -265,8 +265,7 @@ pub fn variance_table(
                     * if method == Method::Antithetic { 2 } else { 1 },
                 mean: acc.mean().unwrap_or(f64::NAN),
                 variance: acc.variance().unwrap_or(f64::NAN),
-                rmse: (est.iter().map(|e| (e - exact).powi(2)).sum::<f64>() / est.len() as f64)
-                    .sqrt(),
+                rmse: root_mean_square(est.iter().map(|e| e - exact)),
                 reduction: f64::NAN,
             }
         })

@@ -103,11 +103,14 @@ fn variance_tables_rank_the_methods() {
             .find(|r| r.sampler == k.name() && r.method == m)
             .unwrap()
     };
-    assert_eq!(get(SamplerKind::Uniform, Method::Plain).reduction, 1.0);
+    assert_eq!(
+        get(SamplerKind::Uniform, Method::Plain).reduction,
+        Some(1.0)
+    );
     // e^{xy} is monotone in each coordinate: antithetics and the linear control help; QMC more.
-    assert!(get(SamplerKind::Uniform, Method::Antithetic).reduction > 2.0);
-    assert!(get(SamplerKind::Uniform, Method::ControlVariate).reduction > 2.0);
-    assert!(get(SamplerKind::Sobol, Method::Plain).reduction > 100.0);
+    assert!(get(SamplerKind::Uniform, Method::Antithetic).reduction > Some(2.0));
+    assert!(get(SamplerKind::Uniform, Method::ControlVariate).reduction > Some(2.0));
+    assert!(get(SamplerKind::Sobol, Method::Plain).reduction > Some(100.0));
     for r in &rows {
         assert!(
             (r.mean - exact).abs() < 6.0 * (r.variance / 32.0).sqrt() + 1e-12,
@@ -180,7 +183,8 @@ fn converge_writes_a_plot_and_consistent_csv_json_and_text() {
             "mean_std_error",
             "slope",
             "slope_std_error",
-            "theory_slope"
+            "theory_slope",
+            "warnings"
         ]
     );
     let csv_rows: Vec<Vec<&str>> = csv_text

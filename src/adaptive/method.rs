@@ -4,6 +4,7 @@
 use super::error::AdaptiveError;
 use super::miser::Miser;
 use super::vegas::Vegas;
+use super::warning::AdaptiveWarning;
 use crate::estimate::{Estimate, PointEstimator};
 use crate::name::UnknownName;
 use std::fmt;
@@ -16,6 +17,16 @@ pub const WARMUP: u32 = 5;
 pub const KEPT: u32 = 10;
 /// Every iteration of a VEGAS run at a budget.
 const ITERATIONS: u64 = (WARMUP + KEPT) as u64;
+
+/// What a run of an [`AdaptiveMethod`] at a budget gives: the estimate of output 0 and what
+/// makes it doubtful.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MethodEstimate {
+    /// The estimate.
+    pub estimate: Estimate,
+    /// The run's warnings.
+    pub warnings: Vec<AdaptiveWarning>,
+}
 
 /// An adaptive method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -88,7 +99,7 @@ impl AdaptiveMethod {
     }
 
     /// The estimate of output 0 of `est` from a run spending at most `evaluations`
-    /// evaluations with `seed`.
+    /// evaluations with `seed`, and the run's warnings.
     ///
     /// # Errors
     /// As for [`check`](Self::check), [`Vegas::run`] and [`Miser::run`].
@@ -97,18 +108,21 @@ impl AdaptiveMethod {
         est: &(impl PointEstimator + ?Sized),
         evaluations: u64,
         seed: u64,
-    ) -> Result<Estimate, AdaptiveError> {
+    ) -> Result<MethodEstimate, AdaptiveError> {
         self.check(est.dim(), evaluations)?;
-        Ok(match self.vegas(evaluations / ITERATIONS) {
+        let (mut outputs, warnings) = match self.vegas(evaluations / ITERATIONS) {
             Some(v) => {
-                v.warmup(WARMUP)
-                    .iterations(KEPT)
-                    .seed(seed)
-                    .run(est)?
-                    .outputs[0]
-                    .estimate
+                let r = v.warmup(WARMUP).iterations(KEPT).seed(seed).run(est)?;
+                (r.outputs, r.warnings)
             }
-            None => Miser::new(evaluations).seed(seed).run(est)?.outputs[0].estimate,
+            None => {
+                let r = Miser::new(evaluations).seed(seed).run(est)?;
+                (r.outputs, r.warnings)
+            }
+        };
+        Ok(MethodEstimate {
+            estimate: outputs.swap_remove(0).estimate,
+            warnings,
         })
     }
 }

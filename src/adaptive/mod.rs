@@ -30,7 +30,7 @@ pub use map::{
     MAX_ALPHA, MAX_INCREMENTS, MAX_MAP_FILE_BYTES, MAX_MAP_INCREMENTS, MapTraining, VegasMap,
 };
 pub use mapped::Mapped;
-pub use method::AdaptiveMethod;
+pub use method::{AdaptiveMethod, MethodEstimate};
 pub use miser::{Miser, MiserResult};
 pub use result::{AdaptiveIntegral, MIN_Q};
 pub use strata::NEVAL_FRAC;

@@ -53,7 +53,7 @@ struct Output<'a> {
     problem: &'a str,
     exact: f64,
     samplers: &'a [SamplerCurve],
-    /// Every warning in words: a plot that could not be drawn.
+    /// Every warning in words: the adaptive runs', and a plot that could not be drawn.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     warnings: Vec<String>,
 }
@@ -118,6 +118,19 @@ pub fn unplottable(curves: &[SamplerCurve], out: &Path) -> Option<String> {
 pub fn plot(problem: &Problem, curves: &[SamplerCurve], out: &Path) -> Result<(), PlotError> {
     let title = format!("{}: RMSE against N", problem.name);
     super::figures::convergence_plot(out, &title, curves)
+}
+
+/// Every adaptive warning of the curves, in words: `vegas: at 60 evaluations, 8 of 8
+/// replicates: …`.
+pub fn warnings(curves: &[SamplerCurve]) -> Vec<String> {
+    curves
+        .iter()
+        .flat_map(|c| {
+            c.warnings
+                .iter()
+                .map(move |w| format!("{}: {w}", c.sampler))
+        })
+        .collect()
 }
 
 /// The fitted slopes beside theory, one line per sampler.
@@ -194,7 +207,8 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
     })?;
     // The results are out (CSV written, table or JSON printed) before the plot is tried.
     let skipped = unplottable(&curves, &args.out);
-    let notes: Vec<String> = skipped.iter().cloned().collect();
+    let mut notes = warnings(&curves);
+    notes.extend(skipped.clone());
     if args.output.json {
         let out = Output {
             problem: &problem.name,

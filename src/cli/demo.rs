@@ -87,9 +87,11 @@ fn convergence(args: &Args, quiet: bool) -> Written {
         let curves = converge::study(&p, &study, Some(&csv), quiet)?;
         converge::print_slopes(&curves);
         let skipped = converge::unplottable(&curves, &png);
-        match &skipped {
-            Some(w) => println!("warning: {w}"),
-            None => converge::plot(&p, &curves, &png)?,
+        for w in converge::warnings(&curves).iter().chain(&skipped) {
+            println!("warning: {w}");
+        }
+        if skipped.is_none() {
+            converge::plot(&p, &curves, &png)?;
         }
         written.extend([png, csv]);
     }

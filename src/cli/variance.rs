@@ -5,7 +5,9 @@ use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::adaptive::AdaptiveMethod;
 use mcint::experiment::problem::Problem;
-use mcint::experiment::variance::{VarianceError, VarianceRow, check_methods, variance_table};
+use mcint::experiment::variance::{
+    VarianceError, VarianceRow, VarianceWarning, check_methods, records, variance_table,
+};
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -40,6 +42,9 @@ struct Output<'a> {
     replicates: u32,
     requested_evaluations: u64,
     rows: &'a [VarianceRow],
+    /// Every row's warnings in words.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 /// The table for `problem`, written as CSV when asked: shared with the demo.
@@ -61,9 +66,40 @@ pub fn table(
         methods,
     )?;
     if let Some(path) = csv {
-        super::output::write_csv(path, &rows)?;
+        super::output::write_csv(path, &records(&rows))?;
     }
     Ok(rows)
+}
+
+/// Every row's warnings in words: `vegas+: every replicate gave 4, …`.
+pub fn warnings(rows: &[VarianceRow]) -> Vec<String> {
+    rows.iter()
+        .flat_map(|r| r.warnings.iter().map(move |w| format!("{}: {w}", label(r))))
+        .collect()
+}
+
+/// A row's name: its sampler and method (`uniform antithetic`), or an adaptive method's name.
+fn label(r: &VarianceRow) -> String {
+    if r.sampler == r.method.name() {
+        r.sampler.clone()
+    } else {
+        format!("{} {}", r.sampler, r.method.name())
+    }
+}
+
+/// A row's reduction as the table prints it: the factor, `exact` for a variance of 0 at the
+/// exact value, `—` where there is none.
+fn reduction(r: &VarianceRow) -> String {
+    match r.reduction {
+        Some(x) => format!("{x:.1}"),
+        None if r.warnings.iter().any(
+            |w| matches!(w, VarianceWarning::ZeroVariance { value, exact } if value == exact),
+        ) =>
+        {
+            "exact".to_owned()
+        }
+        None => "—".to_owned(),
+    }
 }
 
 /// Prints a variance table, and a note where a sampler used fewer evaluations than asked.
@@ -74,14 +110,14 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
     );
     for r in rows {
         println!(
-            "{:<11} {:<16} {:>11} {:>14} {:>12.4e} {:>12.4e} {:>10.1}",
+            "{:<11} {:<16} {:>11} {:>14} {:>12.4e} {:>12.4e} {:>10}",
             r.sampler,
             r.method.name(),
             r.evaluations,
             super::report::significant(r.mean, 10),
             r.variance,
             r.rmse,
-            r.reduction
+            reduction(r)
         );
     }
     for r in rows.iter().filter(|r| r.evaluations != requested) {
@@ -91,6 +127,13 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
             r.method.name(),
             r.evaluations
         );
+    }
+    let notes = warnings(rows);
+    if !notes.is_empty() {
+        println!();
+    }
+    for w in notes {
+        println!("warning: {w}");
     }
 }
 
@@ -123,6 +166,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             replicates: args.replicates,
             requested_evaluations: args.samples,
             rows: &rows,
+            warnings: warnings(&rows),
         };
         println!("{}", serde_json::to_string(&out)?);
     } else {

@@ -14,13 +14,16 @@
 //!
 //! Adaptive methods ([`AdaptiveMethod`]: VEGAS, VEGAS+, MISER) join as further curves at equal
 //! evaluations, each run spending at most `N` ([`AdaptiveMethod::evaluations_used`]); theory
-//! gives them no single rate, so their curves carry none.
+//! gives them no single rate, so their curves carry none. What their runs warn of (an error
+//! estimate of 0, iterations that disagree) is counted over the replicates of each `N` and kept
+//! with the curve ([`SamplerCurve::warnings`]).
 //!
 //! Every (design, N, replicate) is its own task with its own seed, evaluated on one thread
 //! (an adaptive run shares its iterations' work among threads by its own fixed rule), so
 //! results do not depend on the number of threads.
 
-use crate::adaptive::{AdaptiveError, AdaptiveMethod};
+use super::replicates::{ReplicateWarning, count};
+use crate::adaptive::{AdaptiveError, AdaptiveMethod, AdaptiveWarning};
 use crate::estimate::{
     IntegrateError, Integrator, NonFinitePolicy, PointEstimator, evaluate_design,
 };
@@ -112,6 +115,9 @@ pub struct ConvergenceRecord {
     pub slope_std_error: f64,
     /// The rate theory predicts, where known.
     pub theory_slope: Option<f64>,
+    /// The warnings of this point's adaptive runs, `kind replicates/of` separated by `; `
+    /// (`constant_hypercubes 8/8; inconsistent 1/8`); empty for none.
+    pub warnings: String,
 }
 
 /// Every point of every curve as flat records, curve by curve.
@@ -128,6 +134,13 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
                 slope: c.slope,
                 slope_std_error: c.slope_std_error,
                 theory_slope: c.theory_slope,
+                warnings: c
+                    .warnings
+                    .iter()
+                    .filter(|w| w.evaluations == r.samples)
+                    .map(|w| format!("{} {}/{}", w.warning.kind(), w.replicates, w.of))
+                    .collect::<Vec<_>>()
+                    .join("; "),
             })
         })
         .collect()
@@ -148,6 +161,10 @@ pub struct SamplerCurve {
     pub theory_slope: Option<f64>,
     /// The measured points.
     pub rows: Vec<ConvergenceRow>,
+    /// What the adaptive runs of this curve warned of, per size (their `evaluations` are the
+    /// rows' `samples`); empty for a design.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<ReplicateWarning>,
 }
 
 impl SamplerCurve {
@@ -364,10 +381,11 @@ impl ConvergenceStudy {
                     .flat_map(move |&(_, n)| (0..self.replicates).map(move |r| (c, n, r)))
             })
             .collect();
-        let results: Vec<Result<(f64, f64), ConvergenceError>> = tasks
+        type Outcome = (f64, f64, Vec<AdaptiveWarning>);
+        let results: Vec<Result<Outcome, ConvergenceError>> = tasks
             .par_iter()
             .map(|&(c, n, r)| {
-                let (mean, std_error) = match self.designs.get(c) {
+                let (mean, std_error, warnings) = match self.designs.get(c) {
                     Some(design) => {
                         let sampler = Integrator::with_design(design.clone(), n)
                             .seed(self.seed)
@@ -378,6 +396,7 @@ impl ConvergenceStudy {
                         (
                             a.mean().unwrap_or(f64::NAN),
                             a.std_error().unwrap_or(f64::NAN),
+                            Vec::new(),
                         )
                     }
                     None => {
@@ -387,11 +406,11 @@ impl ConvergenceStudy {
                             .replicate(r)
                             .get();
                         let e = self.methods[m].estimate(est, n, seed)?;
-                        (e.mean, e.std_error)
+                        (e.estimate.mean, e.estimate.std_error, e.warnings)
                     }
                 };
                 progress();
-                Ok((mean - exact, std_error))
+                Ok((mean - exact, std_error, warnings))
             })
             .collect();
         let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -399,6 +418,7 @@ impl ConvergenceStudy {
         let mut k = 0;
         for curve in curves {
             let mut rows = Vec::new();
+            let mut warnings = Vec::new();
             for (requested, n) in curve.sizes {
                 let reps = &results[k..k + self.replicates as usize];
                 k += self.replicates as usize;
@@ -406,9 +426,12 @@ impl ConvergenceStudy {
                 rows.push(ConvergenceRow {
                     requested,
                     samples: n,
-                    rmse: root_mean_square(reps.iter().map(|(e, _)| *e)),
-                    mean_std_error: reps.iter().map(|(_, s)| s).sum::<f64>() / r,
+                    rmse: root_mean_square(reps.iter().map(|(e, _, _)| *e)),
+                    mean_std_error: reps.iter().map(|(_, s, _)| s).sum::<f64>() / r,
                 });
+                let runs: Vec<&[AdaptiveWarning]> =
+                    reps.iter().map(|(_, _, w)| w.as_slice()).collect();
+                warnings.extend(count(n, &runs));
             }
             let (slope, slope_std_error, intercept) = fit_log_log(&rows);
             out.push(SamplerCurve {
@@ -418,6 +441,7 @@ impl ConvergenceStudy {
                 intercept,
                 theory_slope: curve.theory,
                 rows,
+                warnings,
             });
         }
         Ok(out)

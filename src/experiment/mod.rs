@@ -5,7 +5,8 @@
 //! [`peak`], the [`edge`] scene's pixels, [`irradiance`] from one light, the built-in
 //! [`scenes`] (the reference Cornell box among them), all selectable by name through
 //! [`problem`]. Studies: [`convergence`] (RMSE against N with fitted slopes) and [`variance`]
-//! tables; [`state`] files keep partial integrations to merge later.
+//! tables, which carry the adaptive methods' warnings as [`replicates`] counts them; [`state`]
+//! files keep partial integrations to merge later.
 
 pub mod convergence;
 pub mod edge;
@@ -14,6 +15,7 @@ pub mod irradiance;
 pub mod peak;
 pub mod pi;
 pub mod problem;
+pub mod replicates;
 pub mod scenes;
 pub mod state;
 pub mod threads;

@@ -2,7 +2,10 @@
 //!
 //! Every method gets `R` independent replicates of an estimate costing `N` integrand
 //! evaluations; the table reports the sample variance of those `R` estimates, their RMSE against
-//! the exact value, and the reduction factor `Var(iid) / Var(method)`. Methods:
+//! the exact value, and the reduction factor `Var(iid) / Var(method)`. A variance of 0 (every
+//! replicate gave the same number: the exact value, or a biased one) has no reduction factor:
+//! the row's reduction is then `None` and a [`VarianceWarning`] says why, as do the warnings
+//! of its adaptive runs. Methods:
 //!
 //! * each design (any [`Design`]; the crate's five samplers by default), plain;
 //! * iid + antithetic pairs (`N/2` pairs `u`, `1 − u`);
@@ -13,7 +16,8 @@
 //! the number of threads.
 
 use super::convergence::{MAX_STUDY_REPLICATES, root_mean_square};
-use crate::adaptive::{AdaptiveError, AdaptiveMethod};
+use super::replicates::{ReplicateWarning, count};
+use crate::adaptive::{AdaptiveError, AdaptiveMethod, AdaptiveWarning};
 use crate::estimate::{
     Antithetic, BadSample, ControlVariate, IntegrateError, Integrator, MeanVar, NonFinitePolicy,
     PointEstimator, evaluate_design,
@@ -85,8 +89,109 @@ pub struct VarianceRow {
     pub variance: f64,
     /// Their RMSE against the exact value.
     pub rmse: f64,
-    /// `Var(iid plain) / variance`.
-    pub reduction: f64,
+    /// `Var(iid plain) / variance`; `None` where it is not a finite number (a variance of 0),
+    /// with a [`VarianceWarning`] saying why.
+    pub reduction: Option<f64>,
+    /// What makes the row doubtful: a variance with no reduction factor, the warnings of the
+    /// method's adaptive runs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<VarianceWarning>,
+}
+
+/// A reason to doubt a row of a variance table, or a cell of it left empty. In JSON, an object
+/// whose `kind` names the variant in snake case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum VarianceWarning {
+    /// Every replicate gave the same value, so that the variance is 0 and there is no
+    /// reduction factor: the value may be the exact one, or a biased estimate that no
+    /// replicate moved from (compare `exact`, and see the RMSE).
+    ZeroVariance {
+        /// The value every replicate gave.
+        value: f64,
+        /// The exact value.
+        exact: f64,
+    },
+    /// The reduction `baseline / variance` is not a finite number.
+    UndefinedReduction {
+        /// The row's variance.
+        variance: f64,
+        /// The baseline's.
+        baseline: f64,
+    },
+    /// Some replicates of the row's adaptive method warned.
+    Adaptive(ReplicateWarning),
+}
+
+impl std::fmt::Display for VarianceWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            VarianceWarning::ZeroVariance { value, exact } if value == exact => write!(
+                f,
+                "every replicate gave the exact value {value}: a variance of 0 has no reduction factor"
+            ),
+            VarianceWarning::ZeroVariance { value, exact } => write!(
+                f,
+                "every replicate gave {value}, {} from the exact value {exact}: a variance of 0 here is a biased estimate that no replicate moved from, not a reduction; see the RMSE",
+                value - exact
+            ),
+            VarianceWarning::UndefinedReduction { variance, baseline } => write!(
+                f,
+                "the reduction {baseline:e} / {variance:e} is not a finite number"
+            ),
+            VarianceWarning::Adaptive(w) => w.fmt(f),
+        }
+    }
+}
+
+/// One row of a variance table as a flat record (a CSV line).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VarianceRecord {
+    /// The design's label.
+    pub sampler: String,
+    /// The method.
+    pub method: Method,
+    /// Integrand evaluations per estimate.
+    pub evaluations: u64,
+    /// The mean of the replicate estimates.
+    pub mean: f64,
+    /// The sample variance of the replicate estimates.
+    pub variance: f64,
+    /// Their RMSE against the exact value.
+    pub rmse: f64,
+    /// `Var(iid plain) / variance`, empty where there is none.
+    pub reduction: Option<f64>,
+    /// The row's warnings by kind, separated by `; ` (`zero_variance; constant_hypercubes
+    /// 4/4`); empty for none.
+    pub warnings: String,
+}
+
+/// Every row as a flat record.
+pub fn records(rows: &[VarianceRow]) -> Vec<VarianceRecord> {
+    rows.iter()
+        .map(|r| VarianceRecord {
+            sampler: r.sampler.clone(),
+            method: r.method,
+            evaluations: r.evaluations,
+            mean: r.mean,
+            variance: r.variance,
+            rmse: r.rmse,
+            reduction: r.reduction,
+            warnings: r
+                .warnings
+                .iter()
+                .map(|w| match w {
+                    VarianceWarning::ZeroVariance { .. } => "zero_variance".to_owned(),
+                    VarianceWarning::UndefinedReduction { .. } => "undefined_reduction".to_owned(),
+                    VarianceWarning::Adaptive(a) => {
+                        format!("{} {}/{}", a.warning.kind(), a.replicates, a.of)
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+        })
+        .collect()
 }
 
 /// Why a variance table cannot be made.
@@ -220,7 +325,7 @@ pub fn variance_table(
     let tasks: Vec<(usize, u32)> = (0..methods.len())
         .flat_map(|m| (0..replicates).map(move |r| (m, r)))
         .collect();
-    let estimates: Vec<Result<f64, VarianceError>> = tasks
+    let estimates: Vec<Result<(f64, Vec<AdaptiveWarning>), VarianceError>> = tasks
         .par_iter()
         .map(|&(m, r)| {
             let method = methods[m].1;
@@ -230,49 +335,79 @@ pub fn variance_table(
                     .map_err(IntegrateError::from)
             };
             let policy = NonFinitePolicy::Error;
-            Ok(match method {
-                Method::Plain => mean(&evaluate_design(est, &sampler()?, policy)?.0[0]),
-                Method::Antithetic => {
-                    mean(&evaluate_design(&Antithetic(est), &sampler()?, policy)?.0[0])
-                }
-                Method::ControlVariate => {
-                    let (acc, _) = evaluate_design(&LinearControl(est), &sampler()?, policy)?;
-                    ControlVariate::from_units(&acc[0], &acc[1], &acc[2], 0.5)?
-                        .estimate
-                        .mean
-                }
-                Method::Adaptive(a) => {
-                    let seed = StreamKey::new(seed).child(m as u64).replicate(r).get();
-                    a.estimate(est, evaluations, seed)?.mean
-                }
-            })
+            Ok((
+                match method {
+                    Method::Plain => mean(&evaluate_design(est, &sampler()?, policy)?.0[0]),
+                    Method::Antithetic => {
+                        mean(&evaluate_design(&Antithetic(est), &sampler()?, policy)?.0[0])
+                    }
+                    Method::ControlVariate => {
+                        let (acc, _) = evaluate_design(&LinearControl(est), &sampler()?, policy)?;
+                        ControlVariate::from_units(&acc[0], &acc[1], &acc[2], 0.5)?
+                            .estimate
+                            .mean
+                    }
+                    Method::Adaptive(a) => {
+                        let seed = StreamKey::new(seed).child(m as u64).replicate(r).get();
+                        let e = a.estimate(est, evaluations, seed)?;
+                        return Ok((e.estimate.mean, e.warnings));
+                    }
+                },
+                Vec::new(),
+            ))
         })
         .collect();
-    let estimates = estimates.into_iter().collect::<Result<Vec<f64>, _>>()?;
+    let estimates = estimates.into_iter().collect::<Result<Vec<_>, _>>()?;
     let mut rows: Vec<VarianceRow> = methods
         .iter()
         .zip(estimates.chunks(replicates as usize))
-        .map(|((design, method), est)| {
+        .map(|((design, method), reps)| {
+            let est: Vec<f64> = reps.iter().map(|r| r.0).collect();
             let acc: MeanVar = est.iter().copied().collect();
             let method = *method;
+            let evaluations =
+                points(design.as_ref(), method) * if method == Method::Antithetic { 2 } else { 1 };
+            let runs: Vec<&[AdaptiveWarning]> = reps.iter().map(|r| r.1.as_slice()).collect();
             VarianceRow {
                 sampler: match method {
                     Method::Adaptive(a) => a.name().to_owned(),
                     _ => design.label(),
                 },
                 method,
-                evaluations: points(design.as_ref(), method)
-                    * if method == Method::Antithetic { 2 } else { 1 },
+                evaluations,
                 mean: acc.mean().unwrap_or(f64::NAN),
                 variance: acc.variance().unwrap_or(f64::NAN),
                 rmse: root_mean_square(est.iter().map(|e| e - exact)),
-                reduction: f64::NAN,
+                reduction: None,
+                warnings: count(evaluations, &runs)
+                    .into_iter()
+                    .map(VarianceWarning::Adaptive)
+                    .collect(),
             }
         })
         .collect();
     let baseline = rows[0].variance;
     for r in &mut rows {
-        r.reduction = baseline / r.variance;
+        let reduction = baseline / r.variance;
+        if r.variance == 0.0 {
+            r.warnings.insert(
+                0,
+                VarianceWarning::ZeroVariance {
+                    value: r.mean,
+                    exact,
+                },
+            );
+        } else if reduction.is_finite() {
+            r.reduction = Some(reduction);
+        } else {
+            r.warnings.insert(
+                0,
+                VarianceWarning::UndefinedReduction {
+                    variance: r.variance,
+                    baseline,
+                },
+            );
+        }
     }
     Ok(rows)
 }

@@ -1,5 +1,37 @@
 //! Why an adaptive integration could not run.
 
+/// The part of an adaptive run that needs the most memory, for [`AdaptiveError::Memory`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum MemoryPart {
+    /// VEGAS's map and its training sums: increments × dimensions.
+    Map,
+    /// VEGAS's hypercubes: they grow with the evaluations per iteration.
+    Hypercubes,
+    /// Every iteration's estimate of every output: outputs × iterations.
+    Outputs,
+    /// MISER's regions under bisection: dimensions and outputs × the depth of the tree.
+    Regions,
+}
+
+impl MemoryPart {
+    /// What the part is and what makes it smaller.
+    pub fn describe(self) -> &'static str {
+        match self {
+            MemoryPart::Map => {
+                "the map and its training sums (increments × dimensions): use fewer increments"
+            }
+            MemoryPart::Hypercubes => "the hypercubes: use fewer evaluations per iteration",
+            MemoryPart::Outputs => {
+                "every iteration's estimate of every output: use fewer iterations or outputs"
+            }
+            MemoryPart::Regions => {
+                "the regions being bisected (dimensions and outputs × depth): use fewer evaluations"
+            }
+        }
+    }
+}
+
 /// Why an adaptive integration could not run. Messages say what was wrong and what is expected,
 /// in the library's terms.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -21,6 +53,17 @@ pub enum AdaptiveError {
     /// Increments per axis outside `1..=MAX_INCREMENTS`.
     #[error("{0} increments per axis: a map needs between 1 and 1048576")]
     Increments(usize),
+    /// More increments on all axes together than
+    /// [`MAX_MAP_INCREMENTS`](super::MAX_MAP_INCREMENTS).
+    #[error(
+        "a map of {increments} increments on all axes together: at most {max} are supported; use fewer increments per axis"
+    )]
+    MapSize {
+        /// The increments asked for, summed over the axes.
+        increments: u64,
+        /// The most.
+        max: usize,
+    },
     /// A grid that is not finite and strictly increasing from 0 to 1.
     #[error("the grid of axis {axis} must rise strictly from 0 to 1")]
     BadGrid {
@@ -47,6 +90,15 @@ pub enum AdaptiveError {
         /// The least that works.
         min: u64,
     },
+    /// More evaluations than [`MAX_EVALS`](super::MAX_EVALS) (per VEGAS iteration, or for a
+    /// whole MISER run).
+    #[error("{evaluations} evaluations: at most {max} (2^40) are supported")]
+    TooManyEvaluations {
+        /// Asked for.
+        evaluations: u64,
+        /// The most.
+        max: u64,
+    },
     /// No iterations, or more than the most.
     #[error("{0} iterations: at least 1 and at most 100000 are needed")]
     Iterations(u32),
@@ -71,15 +123,14 @@ pub enum AdaptiveError {
         /// The integrand's outputs.
         outputs: usize,
     },
-    /// The stratification would not fit in memory.
-    #[error(
-        "{hypercubes} hypercubes need {bytes} bytes, above the 1 GiB limit; use fewer evaluations per iteration"
-    )]
+    /// The run's map, strata, training sums or results would not fit in the memory this
+    /// process may use ([`crate::memory`]).
+    #[error("{source}; most of it is for {}", part.describe())]
     Memory {
-        /// Hypercubes asked for.
-        hypercubes: u64,
-        /// Their bookkeeping.
-        bytes: u64,
+        /// The part of the run that needs the most.
+        part: MemoryPart,
+        /// The bytes needed and left.
+        source: crate::memory::MemoryError,
     },
     /// The integrand returned a non-finite value at this point.
     #[error(
@@ -101,7 +152,11 @@ pub enum AdaptiveError {
         /// The relative tolerance.
         rel: f64,
     },
-    /// A map file could not be read, or is not a valid map.
+    /// A map file could not be read: missing, a folder, or larger than
+    /// [`MAX_MAP_FILE_BYTES`](super::MAX_MAP_FILE_BYTES).
+    #[error(transparent)]
+    MapInput(#[from] crate::io::InputError),
+    /// A map file is not a valid map.
     #[error("cannot read the map {}: {reason}", path.display())]
     MapFile {
         /// The file.

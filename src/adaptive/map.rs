@@ -25,7 +25,12 @@
 //! ```
 //!
 //! `α` sets the speed (vegas 0.5, GSL 1.5): 0 freezes the map, larger values adapt faster but
-//! can oscillate.
+//! can oscillate. It is bounded by [`MAX_ALPHA`]: the damping of two increments' shares
+//! `s₁ > s₂` weighs them `(ln(1/s₂)/ln(1/s₁))^α` to one, which for a large `α` gives nearly all
+//! the new increments to the one increment of largest share. Each iteration then shrinks it up
+//! to `N`-fold, and within a few iterations the grid is squeezed to rounding width around one
+//! point and starves the rest of the cube: the 2-D Genz Gaussian of `mcint integrate` is 15σ
+//! off at `α = 8` and gives 2·10⁻¹⁷ ± 10⁻¹⁸ for 0.326 at `α = 10¹⁰`.
 
 use super::error::AdaptiveError;
 use crate::estimate::Proposal;
@@ -35,6 +40,50 @@ use std::path::Path;
 
 /// The most increments on one axis: `2^20`.
 pub const MAX_INCREMENTS: usize = 1 << 20;
+
+/// The most increments of a map on all its axes together: `2^22`, so that a map, its training
+/// sums and its file stay a few hundred MiB at most. It allows the full [`MAX_INCREMENTS`] on
+/// 4 axes, vegas's default 1000 per axis up to 4194 dimensions, and 64 per axis in 65536.
+/// [`Vegas`](super::Vegas) fits its increments per axis under it.
+pub const MAX_MAP_INCREMENTS: usize = 1 << 22;
+
+/// The largest map file [`VegasMap::read`] accepts: 64 bytes per increment of the largest map
+/// ([`MAX_MAP_INCREMENTS`]), 256 MiB. A node takes at most 24 bytes in the JSON that
+/// [`VegasMap::write`] makes (`2.2250738585072014e-308,`), and each axis at most 10 more
+/// (`[0.0,` … `1.0],`) over at least one increment: 34 bytes per increment, so the limit leaves
+/// room for pretty-printing and hand editing, while anything larger (`/dev/zero`, a wrong file)
+/// is refused after reading no more than this.
+pub const MAX_MAP_FILE_BYTES: u64 = 64 * MAX_MAP_INCREMENTS as u64;
+
+/// The largest damping `α` of the map's adaptation: 2, the top of the range vegas documents
+/// and GSL recommends ("typically set between one and two"). Above it the damping stops
+/// damping: the increment of largest share takes nearly every new increment, and the grid
+/// collapses onto one point within a few iterations (see the module docs).
+pub const MAX_ALPHA: f64 = 2.0;
+
+/// Checks that the increments of all axes together, `total`, fit [`MAX_MAP_INCREMENTS`].
+fn check_total(total: u64) -> Result<(), AdaptiveError> {
+    if total > MAX_MAP_INCREMENTS as u64 {
+        return Err(AdaptiveError::MapSize {
+            increments: total,
+            max: MAX_MAP_INCREMENTS,
+        });
+    }
+    Ok(())
+}
+
+/// Checks a damping `alpha` against `[0, MAX_ALPHA]`.
+pub(crate) fn check_alpha(alpha: f64) -> Result<(), AdaptiveError> {
+    if (0.0..=MAX_ALPHA).contains(&alpha) {
+        Ok(())
+    } else {
+        Err(AdaptiveError::Parameter {
+            name: "alpha",
+            value: alpha,
+            expected: "the map's damping must lie in [0, 2] (vegas uses 0.5, GSL 1.5); above 2 the grid collapses onto one point and the estimate is lost",
+        })
+    }
+}
 
 /// A VEGAS map of `[0, 1)^d` (see the module docs). Serializable as `{"grid": [[x₀, …], …]}`,
 /// validated when read.
@@ -122,7 +171,8 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::Dimension`] for `dim = 0`, [`AdaptiveError::Increments`] for 0 or more
-    /// than [`MAX_INCREMENTS`] increments.
+    /// than [`MAX_INCREMENTS`] increments, [`AdaptiveError::MapSize`] for more than
+    /// [`MAX_MAP_INCREMENTS`] on all axes together.
     pub fn uniform(dim: usize, increments: usize) -> Result<Self, AdaptiveError> {
         if dim == 0 {
             return Err(AdaptiveError::Dimension);
@@ -130,6 +180,7 @@ impl VegasMap {
         if !(1..=MAX_INCREMENTS).contains(&increments) {
             return Err(AdaptiveError::Increments(increments));
         }
+        check_total((dim as u64).saturating_mul(increments as u64))?;
         let axis: Vec<f64> = (0..=increments)
             .map(|i| i as f64 / increments as f64)
             .collect();
@@ -141,6 +192,7 @@ impl VegasMap {
     /// # Errors
     /// As for [`uniform`](Self::uniform).
     pub fn uniform_axes(increments: &[usize]) -> Result<Self, AdaptiveError> {
+        check_total(increments.iter().map(|&n| n as u64).sum())?;
         let mut grid = Vec::with_capacity(increments.len());
         for &n in increments {
             grid.push(Self::uniform(1, n)?.grid.remove(0));
@@ -155,12 +207,19 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::Dimension`] for no axes, [`AdaptiveError::Increments`] for an axis with
-    /// fewer than 2 or more than `MAX_INCREMENTS + 1` nodes, [`AdaptiveError::BadGrid`] for nodes
-    /// that are not finite and strictly increasing from 0 to 1.
+    /// fewer than 2 or more than `MAX_INCREMENTS + 1` nodes, [`AdaptiveError::MapSize`] for
+    /// more than [`MAX_MAP_INCREMENTS`] increments on all axes together,
+    /// [`AdaptiveError::BadGrid`] for nodes that are not finite and strictly increasing from 0
+    /// to 1.
     pub fn from_grid(grid: Vec<Vec<f64>>) -> Result<Self, AdaptiveError> {
         if grid.is_empty() {
             return Err(AdaptiveError::Dimension);
         }
+        check_total(
+            grid.iter()
+                .map(|nodes| nodes.len().saturating_sub(1) as u64)
+                .sum(),
+        )?;
         for (axis, nodes) in grid.iter().enumerate() {
             if !(2..=MAX_INCREMENTS + 1).contains(&nodes.len()) {
                 return Err(AdaptiveError::Increments(nodes.len().saturating_sub(1)));
@@ -226,7 +285,9 @@ impl VegasMap {
         (i, lo, width)
     }
 
-    /// Adapts the grid to `training` with damping `alpha` (see the module docs). An axis whose
+    /// Adapts the grid to `training` with damping `alpha`, meant to lie in `[0, MAX_ALPHA]`
+    /// (see the module docs: [`Vegas`](super::Vegas) and [`adapt_to_samples`](Self::adapt_to_samples)
+    /// refuse anything else; here a larger value collapses the grid as described). An axis whose
     /// data is all zero, or not finite (squares beyond `f64::MAX`), is left as it is, as is every
     /// axis for `alpha = 0`. Returns the axes left unchanged for lack of usable data.
     ///
@@ -265,11 +326,13 @@ impl VegasMap {
     /// nodes are where the old piecewise-uniform density cuts equal shares).
     ///
     /// # Errors
-    /// [`AdaptiveError::Increments`] for 0 or more than [`MAX_INCREMENTS`].
+    /// [`AdaptiveError::Increments`] for 0 or more than [`MAX_INCREMENTS`],
+    /// [`AdaptiveError::MapSize`] for more than [`MAX_MAP_INCREMENTS`] on all axes together.
     pub fn with_increments(&self, increments: usize) -> Result<Self, AdaptiveError> {
         if !(1..=MAX_INCREMENTS).contains(&increments) {
             return Err(AdaptiveError::Increments(increments));
         }
+        check_total((self.dim() as u64).saturating_mul(increments as u64))?;
         let grid = self
             .grid
             .iter()
@@ -284,7 +347,8 @@ impl VegasMap {
     ///
     /// # Errors
     /// [`AdaptiveError::SampleLength`] when `xs` is not `d` coordinates per value of `fs` or a
-    /// coordinate lies outside `[0, 1]`, [`AdaptiveError::NonFinite`] for a non-finite value.
+    /// coordinate lies outside `[0, 1]`, [`AdaptiveError::NonFinite`] for a non-finite value,
+    /// [`AdaptiveError::Parameter`] for `alpha` outside `[0, MAX_ALPHA]`.
     pub fn adapt_to_samples(
         &mut self,
         xs: &[f64],
@@ -292,6 +356,7 @@ impl VegasMap {
         alpha: f64,
         iterations: u32,
     ) -> Result<(), AdaptiveError> {
+        check_alpha(alpha)?;
         let d = self.dim();
         if xs.len() != d * fs.len() || xs.iter().any(|x| !(0.0..=1.0).contains(x)) {
             return Err(AdaptiveError::SampleLength {
@@ -332,17 +397,19 @@ impl VegasMap {
         Ok(())
     }
 
-    /// Reads a map written by [`write`](Self::write), checking it.
+    /// Reads a map written by [`write`](Self::write), checking it. Files above
+    /// [`MAX_MAP_FILE_BYTES`] are refused once that much is read (a device such as `/dev/zero`
+    /// included), before any parsing.
     ///
     /// # Errors
-    /// [`AdaptiveError::MapFile`] when the file cannot be read or is not a valid map.
+    /// [`AdaptiveError::MapInput`] when the file cannot be read or is too large,
+    /// [`AdaptiveError::MapFile`] when it is not a valid map.
     pub fn read(path: &Path) -> Result<Self, AdaptiveError> {
-        let fail = |reason: String| AdaptiveError::MapFile {
+        let text = crate::io::read_input_text(path, MAX_MAP_FILE_BYTES)?;
+        serde_json::from_str(&text).map_err(|e| AdaptiveError::MapFile {
             path: path.to_owned(),
-            reason,
-        };
-        let text = std::fs::read_to_string(path).map_err(|e| fail(e.to_string()))?;
-        serde_json::from_str(&text).map_err(|e| fail(e.to_string()))
+            reason: e.to_string(),
+        })
     }
 
     /// `y` with `x(y) = x` on axis `d`.
@@ -479,14 +546,22 @@ impl MapTraining {
     pub fn merged(parts: &[&MapTraining]) -> Option<MapTraining> {
         let (first, rest) = parts.split_first()?;
         let mut all = (*first).clone();
+        all.add_all(rest);
+        Some(all)
+    }
+
+    /// Adds `parts` (of the same map) to these sums, element by element in the order given, in
+    /// parallel over the elements: the same bits as adding them one after another, so that
+    /// merging passes in batches gives the bits of merging them all at once.
+    pub fn add_all(&mut self, parts: &[&MapTraining]) {
         const SPAN: usize = 1024;
-        all.sums
+        self.sums
             .par_chunks_mut(SPAN)
-            .zip(all.counts.par_chunks_mut(SPAN))
+            .zip(self.counts.par_chunks_mut(SPAN))
             .enumerate()
             .for_each(|(c, (sums, counts))| {
                 let at = c * SPAN;
-                for p in rest {
+                for p in parts {
                     for (a, b) in sums.iter_mut().zip(&p.sums[at..]) {
                         *a += b;
                     }
@@ -495,7 +570,12 @@ impl MapTraining {
                     }
                 }
             });
-        Some(all)
+    }
+
+    /// The bytes of the sums and counts of a training of `increments` increments on all axes
+    /// of `dim` axes.
+    pub(crate) fn bytes(increments: u64, dim: usize) -> u64 {
+        crate::memory::times(increments, 16).saturating_add(8 * (dim as u64 + 1))
     }
 
     /// Clears the accumulators, keeping their storage.

@@ -22,14 +22,18 @@ mod miser;
 mod result;
 mod strata;
 mod vegas;
+mod warning;
 mod weighted_average;
 
-pub use error::AdaptiveError;
-pub use map::{MAX_INCREMENTS, MapTraining, VegasMap};
+pub use error::{AdaptiveError, MemoryPart};
+pub use map::{
+    MAX_ALPHA, MAX_INCREMENTS, MAX_MAP_FILE_BYTES, MAX_MAP_INCREMENTS, MapTraining, VegasMap,
+};
 pub use mapped::Mapped;
-pub use method::AdaptiveMethod;
+pub use method::{AdaptiveMethod, MethodEstimate};
 pub use miser::{Miser, MiserResult};
 pub use result::{AdaptiveIntegral, MIN_Q};
 pub use strata::NEVAL_FRAC;
 pub use vegas::{MAX_EVALS, MAX_ITERATIONS, Vegas, VegasResult};
+pub use warning::AdaptiveWarning;
 pub use weighted_average::{IterationEstimate, WeightedAverage};

@@ -4,7 +4,8 @@ use super::CliResult;
 use super::report::significant;
 use super::tolerance::ToleranceArgs;
 use mcint::adaptive::{
-    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, IterationEstimate, Miser, VegasMap,
+    AdaptiveError, AdaptiveIntegral, AdaptiveMethod, AdaptiveWarning, IterationEstimate,
+    MemoryPart, Miser, VegasMap,
 };
 use mcint::estimate::{NonFinitePolicy, PointEstimator, Stop};
 use mcint::name::UnknownName;
@@ -50,7 +51,7 @@ pub struct AdaptiveArgs {
     /// vegas, vegas+: warm-up iterations, adapted to and left out of the estimate.
     #[arg(long, default_value_t = 5, value_name = "K")]
     pub warmup: u32,
-    /// vegas, vegas+: the map's damping (0 freezes the map; vegas 0.5, GSL 1.5).
+    /// vegas, vegas+: the map's damping in [0, 2] (0 freezes the map; vegas 0.5, GSL 1.5).
     #[arg(
         long,
         default_value_t = 0.5,
@@ -153,12 +154,19 @@ fn flagged(e: AdaptiveError) -> String {
     let flag = match &e {
         AdaptiveError::Iterations(_) => "--iterations",
         AdaptiveError::Warmup(_) => "--warmup",
-        AdaptiveError::Evaluations { .. } | AdaptiveError::Memory { .. } => "--evals",
-        AdaptiveError::Increments(_) => "--increments",
+        AdaptiveError::Evaluations { .. } | AdaptiveError::TooManyEvaluations { .. } => "--evals",
+        AdaptiveError::Memory { part, .. } => match part {
+            MemoryPart::Map => "--increments",
+            MemoryPart::Outputs => "--iterations",
+            _ => "--evals",
+        },
+        AdaptiveError::Increments(_) | AdaptiveError::MapSize { .. } => "--increments",
         AdaptiveError::Parameter { name: "alpha", .. } => "--alpha",
         AdaptiveError::Parameter { name: "beta", .. } => "--beta",
         AdaptiveError::Tolerance { .. } => "--abs-tol/--rel-tol",
-        AdaptiveError::MapDimension { .. } | AdaptiveError::MapFile { .. } => "--map-in",
+        AdaptiveError::MapDimension { .. }
+        | AdaptiveError::MapFile { .. }
+        | AdaptiveError::MapInput(_) => "--map-in",
         AdaptiveError::Write(_) => "--map-out",
         _ => return e.to_string(),
     };
@@ -292,7 +300,7 @@ impl Run<'_> {
     fn report(
         &self,
         o: AdaptiveIntegral,
-        (evaluations, nonfinite, warnings): (u64, u64, Vec<String>),
+        (evaluations, nonfinite, warnings): (u64, u64, Vec<AdaptiveWarning>),
         confidence: f64,
         start: std::time::Instant,
     ) -> AdaptiveReport {
@@ -318,7 +326,7 @@ impl Run<'_> {
             regions: None,
             stopped: None,
             nonfinite: (nonfinite > 0).then_some(nonfinite),
-            warnings,
+            warnings: warnings.iter().map(ToString::to_string).collect(),
         }
     }
 }

@@ -14,13 +14,16 @@
 //!
 //! Adaptive methods ([`AdaptiveMethod`]: VEGAS, VEGAS+, MISER) join as further curves at equal
 //! evaluations, each run spending at most `N` ([`AdaptiveMethod::evaluations_used`]); theory
-//! gives them no single rate, so their curves carry none.
+//! gives them no single rate, so their curves carry none. What their runs warn of (an error
+//! estimate of 0, iterations that disagree) is counted over the replicates of each `N` and kept
+//! with the curve ([`SamplerCurve::warnings`]).
 //!
 //! Every (design, N, replicate) is its own task with its own seed, evaluated on one thread
 //! (an adaptive run shares its iterations' work among threads by its own fixed rule), so
 //! results do not depend on the number of threads.
 
-use crate::adaptive::{AdaptiveError, AdaptiveMethod};
+use super::replicates::{ReplicateWarning, count};
+use crate::adaptive::{AdaptiveError, AdaptiveMethod, AdaptiveWarning};
 use crate::estimate::{
     IntegrateError, Integrator, NonFinitePolicy, PointEstimator, evaluate_design,
 };
@@ -60,6 +63,12 @@ pub enum ConvergenceError {
     /// No designs.
     #[error("at least one sampler (design) is needed")]
     NoDesigns,
+    /// Two designs of the same label: two curves under one name.
+    #[error("{0} is listed twice: each curve needs its own name; list each sampler once")]
+    DuplicateDesign(String),
+    /// An adaptive method listed twice, or under a design's label.
+    #[error("{0} is listed twice: each curve needs its own name; list each method once")]
+    DuplicateMethod(AdaptiveMethod),
     /// An integration failed (or a design of the study cannot be built).
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
@@ -106,6 +115,9 @@ pub struct ConvergenceRecord {
     pub slope_std_error: f64,
     /// The rate theory predicts, where known.
     pub theory_slope: Option<f64>,
+    /// The warnings of this point's adaptive runs, `kind replicates/of` separated by `; `
+    /// (`constant_hypercubes 8/8; inconsistent 1/8`); empty for none.
+    pub warnings: String,
 }
 
 /// Every point of every curve as flat records, curve by curve.
@@ -122,6 +134,13 @@ pub fn records(curves: &[SamplerCurve]) -> Vec<ConvergenceRecord> {
                 slope: c.slope,
                 slope_std_error: c.slope_std_error,
                 theory_slope: c.theory_slope,
+                warnings: c
+                    .warnings
+                    .iter()
+                    .filter(|w| w.evaluations == r.samples)
+                    .map(|w| format!("{} {}/{}", w.warning.kind(), w.replicates, w.of))
+                    .collect::<Vec<_>>()
+                    .join("; "),
             })
         })
         .collect()
@@ -142,6 +161,10 @@ pub struct SamplerCurve {
     pub theory_slope: Option<f64>,
     /// The measured points.
     pub rows: Vec<ConvergenceRow>,
+    /// What the adaptive runs of this curve warned of, per size (their `evaluations` are the
+    /// rows' `samples`); empty for a design.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<ReplicateWarning>,
 }
 
 impl SamplerCurve {
@@ -195,7 +218,7 @@ impl ConvergenceStudy {
     ///
     /// # Errors
     /// [`ConvergenceError`] for an empty or inverted range, a replicate count outside
-    /// `2..=MAX_STUDY_REPLICATES`, no designs.
+    /// `2..=MAX_STUDY_REPLICATES`, no designs, two designs of one label.
     pub fn new(
         designs: Vec<Arc<dyn Design>>,
         min_samples: u64,
@@ -215,6 +238,11 @@ impl ConvergenceStudy {
         if designs.is_empty() {
             return Err(ConvergenceError::NoDesigns);
         }
+        for (k, d) in designs.iter().enumerate() {
+            if designs[..k].iter().any(|e| e.label() == d.label()) {
+                return Err(ConvergenceError::DuplicateDesign(d.label()));
+            }
+        }
         Ok(ConvergenceStudy {
             designs,
             methods: Vec::new(),
@@ -226,10 +254,18 @@ impl ConvergenceStudy {
     }
 
     /// Adds curves of adaptive methods beside the designs.
-    #[must_use]
-    pub fn with_methods(mut self, methods: Vec<AdaptiveMethod>) -> Self {
+    ///
+    /// # Errors
+    /// [`ConvergenceError::DuplicateMethod`] for a method listed twice (or named like a
+    /// design): its two curves would share one name.
+    pub fn with_methods(mut self, methods: Vec<AdaptiveMethod>) -> Result<Self, ConvergenceError> {
+        for (k, m) in methods.iter().enumerate() {
+            if methods[..k].contains(m) || self.designs.iter().any(|d| d.label() == m.name()) {
+                return Err(ConvergenceError::DuplicateMethod(*m));
+            }
+        }
         self.methods = methods;
-        self
+        Ok(self)
     }
 
     /// The designs.
@@ -345,10 +381,11 @@ impl ConvergenceStudy {
                     .flat_map(move |&(_, n)| (0..self.replicates).map(move |r| (c, n, r)))
             })
             .collect();
-        let results: Vec<Result<(f64, f64), ConvergenceError>> = tasks
+        type Outcome = (f64, f64, Vec<AdaptiveWarning>);
+        let results: Vec<Result<Outcome, ConvergenceError>> = tasks
             .par_iter()
             .map(|&(c, n, r)| {
-                let (mean, std_error) = match self.designs.get(c) {
+                let (mean, std_error, warnings) = match self.designs.get(c) {
                     Some(design) => {
                         let sampler = Integrator::with_design(design.clone(), n)
                             .seed(self.seed)
@@ -359,6 +396,7 @@ impl ConvergenceStudy {
                         (
                             a.mean().unwrap_or(f64::NAN),
                             a.std_error().unwrap_or(f64::NAN),
+                            Vec::new(),
                         )
                     }
                     None => {
@@ -368,11 +406,11 @@ impl ConvergenceStudy {
                             .replicate(r)
                             .get();
                         let e = self.methods[m].estimate(est, n, seed)?;
-                        (e.mean, e.std_error)
+                        (e.estimate.mean, e.estimate.std_error, e.warnings)
                     }
                 };
                 progress();
-                Ok((mean - exact, std_error))
+                Ok((mean - exact, std_error, warnings))
             })
             .collect();
         let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -380,6 +418,7 @@ impl ConvergenceStudy {
         let mut k = 0;
         for curve in curves {
             let mut rows = Vec::new();
+            let mut warnings = Vec::new();
             for (requested, n) in curve.sizes {
                 let reps = &results[k..k + self.replicates as usize];
                 k += self.replicates as usize;
@@ -387,9 +426,12 @@ impl ConvergenceStudy {
                 rows.push(ConvergenceRow {
                     requested,
                     samples: n,
-                    rmse: (reps.iter().map(|(e, _)| e * e).sum::<f64>() / r).sqrt(),
-                    mean_std_error: reps.iter().map(|(_, s)| s).sum::<f64>() / r,
+                    rmse: root_mean_square(reps.iter().map(|(e, _, _)| *e)),
+                    mean_std_error: reps.iter().map(|(_, s, _)| s).sum::<f64>() / r,
                 });
+                let runs: Vec<&[AdaptiveWarning]> =
+                    reps.iter().map(|(_, _, w)| w.as_slice()).collect();
+                warnings.extend(count(n, &runs));
             }
             let (slope, slope_std_error, intercept) = fit_log_log(&rows);
             out.push(SamplerCurve {
@@ -399,6 +441,7 @@ impl ConvergenceStudy {
                 intercept,
                 theory_slope: curve.theory,
                 rows,
+                warnings,
             });
         }
         Ok(out)
@@ -411,6 +454,18 @@ struct Curve {
     theory: Option<f64>,
     /// `(requested, used)` per point.
     sizes: Vec<(u64, u64)>,
+}
+
+/// `√(mean of e²)` over `errors`, without overflow: where the plain sum of squares overflows
+/// (errors beyond 10¹⁵⁴) or underflows to 0, the errors are first divided by the largest.
+pub(crate) fn root_mean_square(errors: impl Iterator<Item = f64> + Clone) -> f64 {
+    let n = errors.clone().count() as f64;
+    let plain = (errors.clone().map(|e| e * e).sum::<f64>() / n).sqrt();
+    let largest = errors.clone().fold(0.0f64, |m, e| m.max(e.abs()));
+    if (plain.is_finite() && plain > 0.0) || largest == 0.0 || !largest.is_finite() {
+        return plain;
+    }
+    largest * (errors.map(|e| (e / largest).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 /// Where the adaptive methods' streams start among the children of the study's seed.
@@ -446,4 +501,28 @@ pub fn fit_log_log(rows: &[ConvergenceRow]) -> (f64, f64, f64) {
         f64::NAN
     };
     (slope, se, intercept)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::root_mean_square;
+
+    #[test]
+    fn root_mean_squares_neither_overflow_nor_underflow() {
+        let rms = |v: &[f64]| root_mean_square(v.iter().copied());
+        assert_eq!(rms(&[3.0, -4.0]), 12.5f64.sqrt());
+        let big = rms(&[3e200, 4e200]);
+        assert!(
+            (big / (12.5f64.sqrt() * 1e200) - 1.0).abs() < 1e-15,
+            "{big}"
+        );
+        let small = rms(&[3e-200, 4e-200]);
+        assert!(
+            (small / (12.5f64.sqrt() * 1e-200) - 1.0).abs() < 1e-15,
+            "{small}"
+        );
+        assert_eq!(rms(&[0.0, 0.0]), 0.0);
+        assert_eq!(rms(&[f64::INFINITY, 1.0]), f64::INFINITY);
+        assert!(rms(&[f64::NAN, 1.0]).is_nan());
+    }
 }

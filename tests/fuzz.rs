@@ -8,7 +8,8 @@
 //! never a panic (101), an abort (134), a kill for memory (137) or a timeout: each run has
 //! 4 GiB of address space (`ulimit -v`) and 60 s. Sizes that are valid but merely large (2^40
 //! points asked for on purpose) are a request for work, not a fault, and are left out of the
-//! generators; invalid sizes of every kind are in: 0, negative, NaN, ±inf, 1e300, 2^32 ± 1,
+//! generators (so sizes get 2^32 + 1, past Sobol's and Halton's limits, but not 2^32 − 1);
+//! invalid values of every kind are in: 0, negative, NaN, ±inf, 1e300, 2^32 ± 1 (as reals),
 //! 2^64 − 1 for every numeric flag. Outputs include a FIFO nobody reads, a socket, a symbolic
 //! link and a hard link, each of which must still be what it was after the run. Fixed seeds
 //! (proptest's deterministic runner), 256 command lines and 96 scene files.
@@ -165,8 +166,6 @@ fn value(good: &'static [&'static str], bad: &'static [&'static str]) -> BoxedSt
 const BAD_SIZES: &[&str] = &[
     "0",
     "-1",
-    "4294967295",
-    "4294967296",
     "4294967297",
     "18446744073709551615",
     "18446744073709551616",

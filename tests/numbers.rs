@@ -3,6 +3,8 @@
 //! number is now refused, marked or explained. Fixed seeds, small sizes; the memory tests run
 //! the binary under an address-space limit and expect a clean refusal, never a signal.
 
+#![cfg(feature = "cli")]
+
 mod common;
 
 use common::{mcint, one_line_error, stdout, temp_dir};

@@ -350,7 +350,21 @@ fn a_tolerance_stops_the_iterations() {
         .unwrap();
     let o = &r.outputs[0];
     assert_eq!(r.stopped, Some(mcint::estimate::Stop::ToleranceMet));
-    assert!(o.iterations.len() < 55 && o.iterations.len() >= 7);
+    // It stopped at the first kept iteration (of at least two) whose weighted average fits
+    // z·σ ≤ 10⁻³·|μ| at the default 99% — no sooner, no later.
+    let z = mcint::warp::normal_quantile(0.995);
+    let warmup = o.warmup as usize;
+    let mut kept = mcint::adaptive::WeightedAverage::default();
+    let first_fit = o.iterations[warmup..]
+        .iter()
+        .enumerate()
+        .find_map(|(k, it)| {
+            kept.push(*it);
+            (k >= 1 && z * kept.std_error() <= 1e-3 * kept.mean().abs()).then_some(k + 1)
+        })
+        .expect("some prefix of the kept iterations fits");
+    assert_eq!(o.iterations.len(), warmup + first_fit);
+    assert!(first_fit < 50, "the tolerance was met before the last iteration");
     let half = 2.5758 * o.estimate.std_error;
     assert!(half <= 1e-3 * o.estimate.mean.abs());
     assert!((o.estimate.mean - exact).abs() < 2.0 * half);

@@ -101,8 +101,8 @@ pub use rand;
 /// ```
 pub mod prelude {
     pub use crate::estimate::{
-        BoxDomain, Estimate, FnIntegrand, Integral, Integrator, NonFinitePolicy, PointEstimator,
-        Proposal,
+        BoxDomain, Estimate, FnIntegrand, ImportanceSampled, Integral, Integrator, NonFinitePolicy,
+        PointEstimator, Proposal,
     };
     pub use crate::sampler::{Builtin, Design, Sampler, SamplerKind, Scramble};
 }

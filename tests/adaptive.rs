@@ -364,7 +364,10 @@ fn a_tolerance_stops_the_iterations() {
         })
         .expect("some prefix of the kept iterations fits");
     assert_eq!(o.iterations.len(), warmup + first_fit);
-    assert!(first_fit < 50, "the tolerance was met before the last iteration");
+    assert!(
+        first_fit < 50,
+        "the tolerance was met before the last iteration"
+    );
     let half = 2.5758 * o.estimate.std_error;
     assert!(half <= 1e-3 * o.estimate.mean.abs());
     assert!((o.estimate.mean - exact).abs() < 2.0 * half);

@@ -36,7 +36,7 @@ use super::strata::{BYTES_PER_HYPERCUBE, Strata};
 use super::warning::AdaptiveWarning;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
 use crate::estimate::{
-    BoxDomain, NonFinitePolicy, PointEstimator, Stop, Weighted, valid_tolerance,
+    BoxDomain, ImportanceSampled, NonFinitePolicy, PointEstimator, Stop, valid_tolerance,
 };
 use crate::hash::{splitmix, unit_f64};
 use crate::stream::StreamKey;
@@ -391,11 +391,11 @@ impl Vegas {
     where
         F: Fn(&[f64]) -> f64 + Sync,
     {
-        self.run(&Weighted {
-            f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
-            outputs: 1,
-            proposal: domain,
-        })
+        self.run(&ImportanceSampled::new(
+            |x: &[f64], out: &mut [f64]| out[0] = f(x),
+            1,
+            domain,
+        ))
     }
 
     /// Runs VEGAS on a point estimator of the unit cube.

@@ -20,7 +20,7 @@ use super::degeneracy;
 use super::error::IntegrateError;
 use super::evaluate::{Accumulated, CHUNK, evaluate_replicates};
 use super::integral::{Integral, Unit};
-use super::point_estimator::{PointEstimator, Weighted};
+use super::point_estimator::{ImportanceSampled, PointEstimator};
 use super::proposal::Proposal;
 use crate::sampler::{AnySampler, Design, ErrorRate, Growth, Randomization, SamplerError};
 use crate::stream::StreamKey;
@@ -239,11 +239,7 @@ impl Integrator {
         F: Fn(&[f64]) -> f64 + Sync,
         P: Proposal + ?Sized,
     {
-        let est = Weighted {
-            f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
-            outputs: 1,
-            proposal,
-        };
+        let est = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f(x), 1, proposal);
         Ok(self.run(&est)?.remove(0))
     }
 
@@ -262,11 +258,7 @@ impl Integrator {
         F: Fn(&[f64], &mut [f64]) + Sync,
         P: Proposal + ?Sized,
     {
-        self.run(&Weighted {
-            f,
-            outputs,
-            proposal,
-        })
+        self.run(&ImportanceSampled::new(f, outputs, proposal))
     }
 
     /// `∫ f` with antithetic pairs: each point `u` is used with its mirror `1 − u`, and the
@@ -281,11 +273,7 @@ impl Integrator {
         F: Fn(&[f64]) -> f64 + Sync,
         P: Proposal + ?Sized,
     {
-        let inner = Weighted {
-            f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
-            outputs: 1,
-            proposal,
-        };
+        let inner = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f(x), 1, proposal);
         Ok(self.run(&Antithetic(inner))?.remove(0))
     }
 

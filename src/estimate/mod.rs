@@ -37,8 +37,7 @@ pub use integrator::{DEFAULT_REPLICATES, Integrator, MAX_REPLICATES, NonFinitePo
 pub use interval::Estimate;
 pub use mean_var::MeanVar;
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};
-pub(crate) use point_estimator::Weighted;
-pub use point_estimator::{BadSample, FnIntegrand, PointEstimator};
+pub use point_estimator::{BadSample, FnIntegrand, ImportanceSampled, PointEstimator};
 pub use product::{Marginal, ProductProposal};
 pub use proposal::{BoxDomain, Proposal, ProposalError};
 pub(crate) use stopping::valid_tolerance;

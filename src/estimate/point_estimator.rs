@@ -103,14 +103,50 @@ impl<F: Fn(&[f64]) -> f64 + Sync> PointEstimator for FnIntegrand<F> {
     }
 }
 
-/// `g(u) = f(T(u)) / p(T(u))` for a proposal `T` with density `p`.
-pub(crate) struct Weighted<'a, F, P: ?Sized> {
-    pub(crate) f: F,
-    pub(crate) outputs: usize,
-    pub(crate) proposal: &'a P,
+/// Importance sampling as an estimator: `g(u) = f(T(u)) / p(T(u))` for a proposal `T` with
+/// density `p` ([`Proposal`]), so that `E[g(U)] = ∫ f` over the proposal's support for `U`
+/// uniform on the unit cube. Any design, the tolerance runs, VEGAS and the studies take it like
+/// any other [`PointEstimator`]; a non-finite `f` is a bad sample, and so is `f ≠ 0` where
+/// `p = 0` (the proposal misses part of the integrand's support).
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{ImportanceSampled, Integrator, Marginal, ProductProposal};
+/// use mcint::sampler::SamplerKind;
+///
+/// // ∫ exp(−x²/2) over [0, 4] = √(π/2)·erf(4/√2), sampled from a truncated normal on [0, 4].
+/// let normal = Marginal::Normal { mean: 0.0, std_dev: 1.0 };
+/// let proposal = ProductProposal::new(&[(normal, 0.0, 4.0)]).unwrap();
+/// let est = ImportanceSampled::new(
+///     |x: &[f64], out: &mut [f64]| out[0] = (-0.5 * x[0] * x[0]).exp(),
+///     1,
+///     &proposal,
+/// );
+/// let r = Integrator::new(SamplerKind::Sobol, 1024).run(&est).unwrap();
+/// let exact = (std::f64::consts::PI / 2.0).sqrt() * libm::erf(4.0 / 2f64.sqrt());
+/// assert!((r[0].estimate.mean - exact).abs() < 1e-6);
+/// ```
+#[derive(Debug)]
+pub struct ImportanceSampled<'a, F, P: ?Sized> {
+    f: F,
+    outputs: usize,
+    proposal: &'a P,
 }
 
-impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator for Weighted<'_, F, P> {
+impl<'a, F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> ImportanceSampled<'a, F, P> {
+    /// `f`, writing its `outputs` values into the slice it is given, sampled from `proposal`.
+    pub fn new(f: F, outputs: usize, proposal: &'a P) -> Self {
+        ImportanceSampled {
+            f,
+            outputs,
+            proposal,
+        }
+    }
+}
+
+impl<F: Fn(&[f64], &mut [f64]) + Sync, P: Proposal + ?Sized> PointEstimator
+    for ImportanceSampled<'_, F, P>
+{
     fn dim(&self) -> usize {
         self.proposal.dim_in()
     }

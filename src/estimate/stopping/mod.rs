@@ -41,7 +41,7 @@ use super::error::IntegrateError;
 use super::evaluate::{Accumulated, evaluate_replicates};
 use super::integral::Integral;
 use super::integrator::{Integrator, NonFinitePolicy};
-use super::point_estimator::{PointEstimator, Weighted};
+use super::point_estimator::{ImportanceSampled, PointEstimator};
 use super::proposal::Proposal;
 use super::warning::Warning;
 use crate::name::UnknownName;
@@ -470,11 +470,11 @@ impl ToleranceRun {
         F: Fn(&[f64]) -> f64 + Sync,
         P: Proposal + ?Sized,
     {
-        self.run(&Weighted {
-            f: |x: &[f64], out: &mut [f64]| out[0] = f(x),
-            outputs: 1,
+        self.run(&ImportanceSampled::new(
+            |x: &[f64], out: &mut [f64]| out[0] = f(x),
+            1,
             proposal,
-        })
+        ))
     }
 }
 

@@ -224,7 +224,7 @@ fn nonfinite_values_get_the_documented_behaviour() {
         Err(AdaptiveError::NonFinite { .. })
     ));
     let r = Vegas::new(4000)
-        .nonfinite(NonFinitePolicy::Count)
+        .nonfinite(NonFinitePolicy::Zero)
         .seed(1)
         .run(&nan_slab)
         .unwrap();

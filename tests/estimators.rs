@@ -317,7 +317,7 @@ fn bad_input_is_an_error() {
     }
     let counted = iid
         .clone()
-        .nonfinite(NonFinitePolicy::Count)
+        .nonfinite(NonFinitePolicy::Drop)
         .integrate(nan_left, &cube)
         .unwrap();
     assert!(counted.nonfinite > 50 && counted.nonfinite < 150);

@@ -37,6 +37,12 @@ impl MemoryPart {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum AdaptiveError {
+    /// [`NonFinitePolicy::Drop`](crate::estimate::NonFinitePolicy::Drop), which VEGAS and MISER
+    /// do not have.
+    #[error(
+        "VEGAS and MISER stop at a non-finite value or count it as 0 (their strata need a value at every point); they cannot drop it"
+    )]
+    UnsupportedPolicy,
     /// A map or integrand of dimension 0.
     #[error("the dimension must be at least 1")]
     Dimension,

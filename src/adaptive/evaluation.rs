@@ -27,8 +27,20 @@ pub(crate) fn check_shape(
     Ok(())
 }
 
+/// Checks that `policy` is one the adaptive methods have: they stop at a non-finite value or
+/// count it as 0 (their strata and maps need a value at every point), never drop it.
+///
+/// # Errors
+/// [`AdaptiveError::UnsupportedPolicy`] for [`NonFinitePolicy::Drop`].
+pub(crate) fn check_policy(policy: NonFinitePolicy) -> Result<(), AdaptiveError> {
+    match policy {
+        NonFinitePolicy::Drop => Err(AdaptiveError::UnsupportedPolicy),
+        _ => Ok(()),
+    }
+}
+
 /// Writes `g(x)` into `out`. A non-finite value (or a zero density under a non-zero value) is
-/// an error naming `x` under [`NonFinitePolicy::Error`]; under [`NonFinitePolicy::Count`] it is
+/// an error naming `x` under [`NonFinitePolicy::Error`]; under [`NonFinitePolicy::Zero`] it is
 /// counted in `nonfinite` and every output is 0.
 ///
 /// # Errors

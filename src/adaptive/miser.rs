@@ -24,7 +24,7 @@
 //! is bit-identical for any number of threads.
 
 use super::error::{AdaptiveError, MemoryPart};
-use super::evaluation::{check_shape, evaluate, nonfinite_warning};
+use super::evaluation::{check_policy, check_shape, evaluate, nonfinite_warning};
 use super::result::AdaptiveIntegral;
 use super::warning::AdaptiveWarning;
 use super::weighted_average::IterationEstimate;
@@ -67,7 +67,7 @@ pub struct MiserResult {
     pub evaluations: u64,
     /// The leaves of the bisection tree.
     pub regions: u64,
-    /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Count`]).
+    /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Zero`]).
     pub nonfinite: u64,
     /// What makes the result doubtful.
     pub warnings: Vec<AdaptiveWarning>,
@@ -205,6 +205,7 @@ impl Miser {
     /// Every check of [`check`](Self::check) but memory.
     fn check_parameters(&self, dim: usize, outputs: usize) -> Result<(), AdaptiveError> {
         check_shape(dim, outputs, self.adapt_to)?;
+        check_policy(self.nonfinite)?;
         let (min, _) = self.calls(dim);
         if min < 2 {
             return Err(AdaptiveError::Evaluations {

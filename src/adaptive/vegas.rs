@@ -22,14 +22,14 @@
 //! budget, and tasks run in batches small enough that their training sums fit beside the rest.
 //!
 //! **Robustness.** Non-finite values stop the run with [`AdaptiveError::NonFinite`] naming the
-//! point, or, under [`NonFinitePolicy::Count`], count as 0 and are reported — they never reach
+//! point, or, under [`NonFinitePolicy::Zero`], count as 0 and are reported — they never reach
 //! the map. An iteration whose values are all zero, or whose `(J f)²` overflow, leaves the map
 //! as it was (and says so in `warnings`), so that no iteration corrupts the grid (vegas#17).
 //! Vector integrands adapt to one output (`adapt_to`) and report all, with `O(k)` memory per
 //! task: no `k × k` covariance.
 
 use super::error::{AdaptiveError, MemoryPart};
-use super::evaluation::{check_shape, evaluate, nonfinite_warning};
+use super::evaluation::{check_policy, check_shape, evaluate, nonfinite_warning};
 use super::map::{MAX_INCREMENTS, MAX_MAP_INCREMENTS, MapTraining, VegasMap, check_alpha};
 use super::result::AdaptiveIntegral;
 use super::strata::{BYTES_PER_HYPERCUBE, Strata};
@@ -96,7 +96,7 @@ pub struct VegasResult {
     pub evaluations: u64,
     /// The evaluations of the warm-up iterations.
     pub warmup_evaluations: u64,
-    /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Count`]).
+    /// Values that were not finite (counted as 0 under [`NonFinitePolicy::Zero`]).
     pub nonfinite: u64,
     /// Strata per axis of `y` space.
     pub strata: Vec<usize>,
@@ -246,6 +246,7 @@ impl Vegas {
     /// The stratification of a run, after every check of [`check`](Self::check) but memory.
     fn layout(&self, dim: usize, outputs: usize) -> Result<Strata, AdaptiveError> {
         check_shape(dim, outputs, self.adapt_to)?;
+        check_policy(self.nonfinite)?;
         if self.evals < 4 {
             return Err(AdaptiveError::Evaluations {
                 evaluations: self.evals,

@@ -43,7 +43,7 @@ pub enum AdaptiveWarning {
         regions: u64,
     },
     /// Non-finite values were counted as 0 (under
-    /// [`NonFinitePolicy::Count`](crate::estimate::NonFinitePolicy::Count)).
+    /// [`NonFinitePolicy::Zero`](crate::estimate::NonFinitePolicy::Zero)).
     NonFinite {
         /// How many.
         count: u64,

@@ -231,7 +231,7 @@ impl Run<'_> {
     ) -> CliResult {
         let args = self.args;
         let policy = if self.count_nonfinite {
-            NonFinitePolicy::Count
+            NonFinitePolicy::Zero
         } else {
             NonFinitePolicy::Error
         };

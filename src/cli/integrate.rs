@@ -57,7 +57,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         return Err("--scramble: keister maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton)".into());
     }
     if args.count_nonfinite {
-        integrator = integrator.nonfinite(NonFinitePolicy::Count);
+        integrator = integrator.nonfinite(NonFinitePolicy::Drop);
     }
     let exact = f.exact();
     let design = &args.estimate.design;

@@ -3,17 +3,21 @@
 use super::proposal::ProposalError;
 use super::stopping::StoppingError;
 use crate::sampler::SamplerError;
-use std::fmt;
 
 /// Why an integration could not run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum IntegrateError {
     /// The sampler could not be built.
-    Sampler(SamplerError),
+    #[error("{0}")]
+    Sampler(#[from] SamplerError),
     /// A domain or proposal is invalid.
-    Proposal(ProposalError),
+    #[error("{0}")]
+    Proposal(#[from] ProposalError),
     /// The integrand returned a non-finite value.
+    #[error(
+        "the integrand is {value} at x = {point:?}; it must be finite everywhere (or drop non-finite values explicitly)"
+    )]
     NonFinite {
         /// Where.
         point: Vec<f64>,
@@ -21,6 +25,9 @@ pub enum IntegrateError {
         value: f64,
     },
     /// The proposal density was zero where the integrand is not.
+    #[error(
+        "the proposal density is 0 at x = {point:?} where the integrand is {f}; the proposal must cover the integrand's support"
+    )]
     ZeroPdf {
         /// Where.
         point: Vec<f64>,
@@ -28,6 +35,7 @@ pub enum IntegrateError {
         f: f64,
     },
     /// The replicate count does not suit the design.
+    #[error("{replicates} replicates: {reason}")]
     Replicates {
         /// The count asked for.
         replicates: u32,
@@ -35,56 +43,19 @@ pub enum IntegrateError {
         reason: &'static str,
     },
     /// An iid estimate from one replicate needs at least two samples.
+    #[error("an error estimate from one replicate needs at least 2 samples")]
     TooFewSamples,
     /// Every sample was non-finite and was left out.
+    #[error("every sample was non-finite: there is nothing to average")]
     NoFiniteSamples,
+    /// A policy for non-finite values the integrator does not have: it stops at them or drops
+    /// them ([`NonFinitePolicy::Drop`](super::NonFinitePolicy::Drop)); counting them as 0 is
+    /// VEGAS's and MISER's policy.
+    #[error(
+        "the integrator stops at a non-finite value or drops it; counting it as 0 is for VEGAS and MISER, whose strata need every point"
+    )]
+    UnsupportedPolicy,
     /// A run to a tolerance cannot start.
-    Stopping(StoppingError),
-}
-
-impl fmt::Display for IntegrateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            IntegrateError::Sampler(e) => e.fmt(f),
-            IntegrateError::Proposal(e) => e.fmt(f),
-            IntegrateError::NonFinite { point, value } => write!(
-                f,
-                "the integrand is {value} at x = {point:?}; it must be finite everywhere (or count non-finite values explicitly)"
-            ),
-            IntegrateError::ZeroPdf { point, f: v } => write!(
-                f,
-                "the proposal density is 0 at x = {point:?} where the integrand is {v}; the proposal must cover the integrand's support"
-            ),
-            IntegrateError::Replicates { replicates, reason } => {
-                write!(f, "{replicates} replicates: {reason}")
-            }
-            IntegrateError::TooFewSamples => {
-                f.write_str("an error estimate from one replicate needs at least 2 samples")
-            }
-            IntegrateError::NoFiniteSamples => {
-                f.write_str("every sample was non-finite: there is nothing to average")
-            }
-            IntegrateError::Stopping(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for IntegrateError {}
-
-impl From<SamplerError> for IntegrateError {
-    fn from(e: SamplerError) -> Self {
-        IntegrateError::Sampler(e)
-    }
-}
-
-impl From<ProposalError> for IntegrateError {
-    fn from(e: ProposalError) -> Self {
-        IntegrateError::Proposal(e)
-    }
-}
-
-impl From<StoppingError> for IntegrateError {
-    fn from(e: StoppingError) -> Self {
-        IntegrateError::Stopping(e)
-    }
+    #[error("{0}")]
+    Stopping(#[from] StoppingError),
 }

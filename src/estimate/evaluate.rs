@@ -305,7 +305,7 @@ fn run_chunk(
                     }
                     kept += 1;
                 }
-                Err(BadSample::NonFinite(_)) if policy == NonFinitePolicy::Count => {
+                Err(BadSample::NonFinite(_)) if policy == NonFinitePolicy::Drop => {
                     total.nonfinite += 1;
                 }
                 Err(e) => return Err(bad_sample(e, &b.scratch, dim)),

@@ -32,7 +32,7 @@ pub struct Integral {
     pub samples: u64,
     /// Independent replicates.
     pub replicates: u32,
-    /// Samples left out as non-finite (with [`NonFinitePolicy::Count`](super::NonFinitePolicy::Count)).
+    /// Samples left out as non-finite (with [`NonFinitePolicy::Drop`](super::NonFinitePolicy::Drop)).
     pub nonfinite: u64,
     /// Set when the replicates' interval collapsed or could not be estimated (see
     /// [`Degeneracy`]); the standard error is then the conservative one.

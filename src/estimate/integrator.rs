@@ -32,14 +32,20 @@ pub const DEFAULT_REPLICATES: u32 = 16;
 /// The most replicates of one integration: `2^20`.
 pub const MAX_REPLICATES: u32 = 1 << 20;
 
-/// What to do with NaN or infinite integrand values.
+/// What to do with NaN or infinite integrand values; each name means the same wherever it is
+/// accepted, and a method refuses a policy it does not have.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum NonFinitePolicy {
-    /// Stop with [`IntegrateError::NonFinite`], naming the point (the default).
+    /// Stop with an error naming the point (the default, everywhere).
     #[default]
     Error,
-    /// Leave such samples out of the average and report how many there were.
-    Count,
+    /// Leave such samples out of the average and report how many there were (the integrator
+    /// and the runs to a tolerance other than `net`).
+    Drop,
+    /// Count such samples as 0 and report how many there were (VEGAS and MISER, whose strata
+    /// and maps need a value at every point).
+    Zero,
 }
 
 /// The design, budget and error policy of an integration. The design is any [`Design`]: one of
@@ -323,6 +329,9 @@ impl Integrator {
         est: &(impl PointEstimator + ?Sized),
     ) -> Result<Vec<Integral>, IntegrateError> {
         let replicates = self.checked_replicates()?;
+        if self.nonfinite == NonFinitePolicy::Zero {
+            return Err(IntegrateError::UnsupportedPolicy);
+        }
         let n = self.samples;
         let dim = est.dim();
         let k = est.outputs();

@@ -398,7 +398,7 @@ impl ToleranceRun {
             .into());
         }
         if criterion == Criterion::Net
-            && self.integrator.nonfinite_policy() == NonFinitePolicy::Count
+            && self.integrator.nonfinite_policy() == NonFinitePolicy::Drop
         {
             return Err(StoppingError::NonFiniteCount.into());
         }

@@ -6,7 +6,9 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    // `mcint points … | head` closes stdout early: end quietly instead of panicking in println!.
+    // A result printed to a closed, full or failing standard output is lost: say so on one line
+    // and exit 2, as for any other error (`println!` panics on a failed write). `… | head`
+    // closing the pipe early is the reader's choice, not a failure: end quietly.
     let default_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         let message = info
@@ -14,8 +16,12 @@ fn main() -> ExitCode {
             .downcast_ref::<String>()
             .map(String::as_str)
             .unwrap_or_default();
-        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
-            std::process::exit(0);
+        if let Some(reason) = message.strip_prefix("failed printing to stdout: ") {
+            if reason.contains("Broken pipe") {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write the result to standard output: {reason}");
+            std::process::exit(2);
         }
         default_hook(info);
     }));
@@ -37,3 +43,4 @@ fn main() -> ExitCode {
         }
     }
 }
+

@@ -73,6 +73,28 @@ fn character_devices_are_written_through_and_kept() {
         assert!(meta.file_type().is_char_device(), "{name} was replaced");
         assert_eq!(meta.rdev(), rustix::fs::makedev(1, minor.parse().unwrap()));
     }
+    // A result printed to a full standard output is an error, not a panic: every command.
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open(dir.join("full"))
+        .unwrap();
+    for args in [
+        &["pi", "--samples", "64"][..],
+        &["pi", "--samples", "64", "--json"],
+        &["integrate", "--function", "gaussian", "--samples", "64"],
+        &["discrepancy", "--dim", "2", "--samples", "64"],
+        &["points", "--dim", "2", "--samples", "64"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_mcint"))
+            .args(args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: ") && err.contains("No space left"), "{err}");
+    }
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
     std::fs::remove_dir_all(&dir).unwrap();
 }

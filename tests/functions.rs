@@ -110,3 +110,32 @@ fn the_gaussian_closed_form_is_exact_to_an_ulp() {
         "{exact}"
     );
 }
+
+/// Small `a` keeps the exact value's digits or claims none: the continuous family's closed form
+/// once cancelled to 1.000178 at a = 10⁻¹² (true 1 − a/4 to first order at u = ½) and to 0 at
+/// 10⁻¹⁰⁰, the corner peak's inclusion–exclusion gave 1.1·10⁸ at 10⁻¹², and the Gaussian's was
+/// infinite at 10⁻³¹⁰ although the integral is 1.
+#[test]
+fn small_parameters_keep_the_exact_values_digits() {
+    let exact = |family, a: f64| {
+        TestFunction::new(family, 2, &[a], &[0.5])
+            .unwrap()
+            .exact()
+    };
+    // ∫₀¹ e^{−a|x−½|} dx = (4/a)(1 − e^{−a/2}) = 1 − a/4 + a²/24 − …, squared for d = 2.
+    for a in [1e-12, 1e-6, 1e-100] {
+        let one: f64 = 1.0 - a / 4.0 + a * a / 24.0;
+        let e = exact(Family::Continuous, a).unwrap();
+        assert!((e - one * one).abs() <= 4.0 * f64::EPSILON, "{a}: {e}");
+    }
+    // ∫ exp(−a²(x − ½)²) = 1 − a²/12 + …, per dimension.
+    for a in [1e-310, 1e-12, 1e-9] {
+        let e = exact(Family::Gaussian, a).unwrap();
+        assert!((e - (1.0 - a * a / 12.0).powi(2)).abs() <= 4.0 * f64::EPSILON, "{a}: {e}");
+    }
+    for a in [1e-12, 1e-8, 1e-5] {
+        assert_eq!(exact(Family::CornerPeak, a), None, "{a}");
+    }
+    // Where it is well conditioned it is kept: ∫∫ (1 + x + y)^{−3} = 1/6 for a = 1.
+    assert!((exact(Family::CornerPeak, 1.0).unwrap() - 1.0 / 6.0).abs() < 1e-15);
+}

@@ -377,8 +377,8 @@ impl TestFunction {
         }
     }
 
-    /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions,
-    /// where the `2^d`-term alternating sum loses its precision.
+    /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions or
+    /// with small `a`, where its `2^d`-term alternating sum loses its precision.
     pub fn exact(&self) -> Option<f64> {
         let (a, u) = (&self.a, &self.u);
         let d = self.dim();
@@ -402,19 +402,39 @@ impl TestFunction {
                 if d > 20 {
                     return None;
                 }
-                let mut sum = 0.0;
+                let (mut sum, mut size) = (0.0, 0.0);
                 for s in 0u32..1 << d {
                     let sub: f64 = (0..d).filter(|&i| s >> i & 1 == 1).map(|i| a[i]).sum();
                     let sign = if s.count_ones() % 2 == 0 { 1.0 } else { -1.0 };
                     sum += sign / (1.0 + sub);
+                    size += 1.0 / (1.0 + sub);
+                }
+                // Inclusion–exclusion cancels: terms of size `size` sum to `sum`. Where the
+                // rounding left in the sum could reach 10⁻⁹ of it (small `a`), no exact value
+                // is claimed rather than a wrong one.
+                if size * f64::EPSILON * (2 * d) as f64 > 1e-9 * sum.abs() {
+                    return None;
                 }
                 let factorial: f64 = (1..=d).map(|k| k as f64).product();
                 sum / (factorial * a.iter().product::<f64>())
             }
-            Family::Gaussian => {
-                per(&|a, u| PI.sqrt() / (2.0 * a) * (erf(a * (1.0 - u)) + erf(a * u)))
-            }
-            Family::Continuous => per(&|a, u| (2.0 - (-a * u).exp() - (-a * (1.0 - u)).exp()) / a),
+            // For tiny `a` the factors are 1 − a²((1 − u)³ + u³)/3 + O(a⁴) (erf's Taylor series),
+            // where √π/(2a) would overflow.
+            Family::Gaussian => per(&|a, u| {
+                if a.abs() < 1e-8 {
+                    1.0 - a * a * ((1.0 - u).powi(3) + u.powi(3)) / 3.0
+                } else {
+                    PI.sqrt() / (2.0 * a) * (erf(a * (1.0 - u)) + erf(a * u))
+                }
+            }),
+            // (2 − e^{−au} − e^{−a(1−u)})/a through expm1: no cancellation for small `a`.
+            Family::Continuous => per(&|a, u| {
+                if a == 0.0 {
+                    1.0
+                } else {
+                    -((-a * u).exp_m1() + (-a * (1.0 - u)).exp_m1()) / a
+                }
+            }),
             Family::Discontinuous => a
                 .iter()
                 .enumerate()

@@ -86,3 +86,13 @@ pub fn number(x: f64) -> String {
         format!("{x:e}")
     }
 }
+
+/// Numbers `[x, y, z]` as [`number`] prints each.
+///
+/// ```
+/// assert_eq!(mcint::name::numbers(&[1e300, 0.5, -1.0]), "[1e300, 0.5, -1]");
+/// ```
+pub fn numbers(xs: &[f64]) -> String {
+    let parts: Vec<String> = xs.iter().map(|&x| number(x)).collect();
+    format!("[{}]", parts.join(", "))
+}

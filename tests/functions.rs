@@ -117,11 +117,7 @@ fn the_gaussian_closed_form_is_exact_to_an_ulp() {
 /// infinite at 10⁻³¹⁰ although the integral is 1.
 #[test]
 fn small_parameters_keep_the_exact_values_digits() {
-    let exact = |family, a: f64| {
-        TestFunction::new(family, 2, &[a], &[0.5])
-            .unwrap()
-            .exact()
-    };
+    let exact = |family, a: f64| TestFunction::new(family, 2, &[a], &[0.5]).unwrap().exact();
     // ∫₀¹ e^{−a|x−½|} dx = (4/a)(1 − e^{−a/2}) = 1 − a/4 + a²/24 − …, squared for d = 2.
     for a in [1e-12, 1e-6, 1e-100] {
         let one: f64 = 1.0 - a / 4.0 + a * a / 24.0;
@@ -131,7 +127,10 @@ fn small_parameters_keep_the_exact_values_digits() {
     // ∫ exp(−a²(x − ½)²) = 1 − a²/12 + …, per dimension.
     for a in [1e-310, 1e-12, 1e-9] {
         let e = exact(Family::Gaussian, a).unwrap();
-        assert!((e - (1.0 - a * a / 12.0).powi(2)).abs() <= 4.0 * f64::EPSILON, "{a}: {e}");
+        assert!(
+            (e - (1.0 - a * a / 12.0).powi(2)).abs() <= 4.0 * f64::EPSILON,
+            "{a}: {e}"
+        );
     }
     for a in [1e-12, 1e-8, 1e-5] {
         assert_eq!(exact(Family::CornerPeak, a), None, "{a}");

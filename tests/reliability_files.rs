@@ -93,7 +93,10 @@ fn character_devices_are_written_through_and_kept() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
         let err = String::from_utf8(o.stderr).unwrap();
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
-        assert!(err.starts_with("error: ") && err.contains("No space left"), "{err}");
+        assert!(
+            err.starts_with("error: ") && err.contains("No space left"),
+            "{err}"
+        );
     }
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
     std::fs::remove_dir_all(&dir).unwrap();

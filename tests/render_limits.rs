@@ -401,3 +401,41 @@ fn an_endless_reference_is_refused() {
     zeros.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Emission past what a 32-bit image holds is refused (an emission of 1e100 once wrote
+/// images of infinities with exit 0); the largest accepted renders finite pixels.
+#[test]
+fn emission_beyond_what_an_image_holds_is_refused() {
+    let dir = temp_dir("limits-emission");
+    let lamp = |e: &str| {
+        scene(&format!(
+            "[materials.lamp]\nalbedo = [0, 0, 0]\nemission = [{e}, {e}, {e}]\n[[objects]]\ntype = \"sphere\"\ncenter = [0, 0, 2]\nradius = 0.5\nmaterial = \"lamp\"\n"
+        ))
+    };
+    std::fs::write(dir.join("hot.toml"), lamp("1e100")).unwrap();
+    refused(
+        &dir,
+        &render_args("hot.toml", &["--out", "r.pfm"]),
+        &["emission", "1e30", "1e100"],
+    );
+    std::fs::write(
+        dir.join("sky.toml"),
+        scene("").replace("[1, 1, 1]", "[1e31, 1, 1]"),
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &render_args("sky.toml", &["--out", "r.pfm"]),
+        &["environment", "1e30"],
+    );
+    std::fs::write(dir.join("ok.toml"), lamp("1e30")).unwrap();
+    let o = limited(
+        &dir,
+        30,
+        &render_args("ok.toml", &["--out", "r.pfm", "--spp", "4"]),
+    );
+    assert!(o.status.success(), "{o:?}");
+    let image = Image::read_pfm(&dir.join("r.pfm")).unwrap();
+    assert!(image.pixels.iter().all(|p| p.is_finite()));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -60,7 +60,10 @@ pub struct LightSample {
 #[non_exhaustive]
 pub enum LightError {
     /// Radiance that is negative, NaN, or above [`MAX_RADIANCE`] in some channel.
-    #[error("the radiance must lie in [0, 1e100] in every channel (got {0})")]
+    #[error(
+        "the radiance must lie in [0, 1e100] in every channel (got {})",
+        crate::name::numbers(&.0.to_array())
+    )]
     Radiance(DVec3),
     /// A sky's falloff power that is negative, NaN or infinite.
     #[error("the sky's falloff power must be finite and ≥ 0 (got {0})")]

@@ -19,16 +19,27 @@ pub struct Material {
     pub two_sided: bool,
 }
 
+/// The largest emitted radiance of a rendered material, `10³⁰`: images store 32-bit floats
+/// (up to 3.4·10³⁸), and this leaves a factor `10⁸` for path weights (an emission of `10¹⁰⁰`
+/// gave images of infinities). Lights for irradiance alone, computed in `f64`, may reach
+/// [`MAX_RADIANCE`](crate::light::MAX_RADIANCE).
+pub const MAX_EMISSION: f64 = 1e30;
+
 /// Why a material is invalid.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MaterialError {
     /// Albedo outside `[0, 1]` (or NaN) in some channel: energy would not be conserved.
-    #[error("albedo must lie in [0, 1] in every channel (got {0})")]
+    #[error(
+        "albedo must lie in [0, 1] in every channel (got {})",
+        crate::name::numbers(&.0.to_array())
+    )]
     Albedo(DVec3),
-    /// Emission negative, NaN, or above [`MAX_RADIANCE`](crate::light::MAX_RADIANCE) in some
-    /// channel.
-    #[error("emission must lie in [0, 1e100] in every channel (got {0})")]
+    /// Emission negative, NaN, or above [`MAX_EMISSION`] in some channel.
+    #[error(
+        "emission must lie in [0, 1e30] in every channel (got {})",
+        crate::name::numbers(&.0.to_array())
+    )]
     Emission(DVec3),
 }
 
@@ -39,7 +50,7 @@ impl Material {
         self.emission.max_element() > 0.0
     }
 
-    /// Checks the ranges: albedo in `[0, 1]`, emission in `[0, 10¹⁰⁰]`.
+    /// Checks the ranges: albedo in `[0, 1]`, emission in `[0, 10³⁰]`.
     ///
     /// # Errors
     /// [`MaterialError`] naming the offending value.
@@ -47,7 +58,7 @@ impl Material {
         if !(self.albedo.cmpge(DVec3::ZERO).all() && self.albedo.cmple(DVec3::ONE).all()) {
             return Err(MaterialError::Albedo(self.albedo));
         }
-        let max = DVec3::splat(crate::light::MAX_RADIANCE);
+        let max = DVec3::splat(MAX_EMISSION);
         if !(self.emission.cmpge(DVec3::ZERO).all() && self.emission.cmple(max).all()) {
             return Err(MaterialError::Emission(self.emission));
         }

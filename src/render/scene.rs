@@ -84,6 +84,14 @@ pub enum SceneError {
     /// An invalid environment.
     #[error("environment: {0}")]
     Environment(LightError),
+    /// An environment brighter than a rendered image can hold ([`MAX_EMISSION`]).
+    ///
+    /// [`MAX_EMISSION`]: super::material::MAX_EMISSION
+    #[error(
+        "environment: a rendered radiance must lie in [0, 1e30] in every channel (got {}): images store 32-bit floats",
+        crate::name::numbers(&.0.to_array())
+    )]
+    EnvironmentRadiance(DVec3),
     /// A zero image size.
     #[error("the image needs width and height ≥ 1 (got {width}×{height})")]
     ImageSize {
@@ -121,6 +129,12 @@ impl Scene {
                 width: settings.width,
                 height: settings.height,
             });
+        }
+        if let Some(env) = &environment {
+            let top = env.radiance(DVec3::Z);
+            if top.max_element() > super::material::MAX_EMISSION {
+                return Err(SceneError::EnvironmentRadiance(top));
+            }
         }
         let mut lights = Vec::new();
         let mut light_of_shape = Vec::with_capacity(shapes.len());

@@ -146,7 +146,7 @@ pub fn read_input(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
             path: path.to_owned(),
         });
     }
-    let file = File::open(path).map_err(fail)?;
+    let file = open_input(path).map_err(fail)?;
     let meta = file.metadata().map_err(fail)?;
     if meta.is_file() {
         if meta.len() > limit {
@@ -169,6 +169,25 @@ pub fn read_input(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
         return Err(too_large());
     }
     Ok(bytes)
+}
+
+/// Opens an input for reading. A FIFO is opened without waiting for a writer (which might never
+/// come): with none it reads as empty, and then blocks on reads as usual once opened.
+fn open_input(path: &Path) -> std::io::Result<File> {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        if std::fs::metadata(path)?.file_type().is_fifo() {
+            let file = std::fs::OpenOptions::new()
+                .read(true)
+                .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
+                .open(path)?;
+            let flags = rustix::fs::fcntl_getfl(&file)?;
+            rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
+            return Ok(file);
+        }
+    }
+    File::open(path)
 }
 
 /// [`read_input`] for a text file.

@@ -323,6 +323,14 @@ fn endless_inputs_are_refused() {
     let err = one_line_error(&["merge", fifo.to_str().unwrap(), other.to_str().unwrap()]);
     assert!(err.contains("more than"), "{err}");
     writer.join().unwrap();
+    // A FIFO nobody writes is read as empty, not waited on forever.
+    let start = Instant::now();
+    let err = one_line_error(&["merge", fifo.to_str().unwrap(), other.to_str().unwrap()]);
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "merge waited on the FIFO"
+    );
+    assert!(err.contains("zero.json"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -406,7 +414,7 @@ fn integration_of_any_size_runs_in_constant_memory() {
 /// an address-space limit), and thread stacks are checked against the memory budget.
 #[test]
 fn thread_counts_obey_one_rule_wherever_they_come_from() {
-    for bad in ["5000", "0", "-3", "two", ""] {
+    for bad in ["5000", "-3", "two", ""] {
         let o = mcint(&["pi", "--samples", "64"], Some(bad));
         assert_eq!(o.status.code(), Some(2), "{bad}: {o:?}");
         let err = String::from_utf8(o.stderr).unwrap();
@@ -511,4 +519,20 @@ fn messages_name_the_option_and_print_numbers_short() {
     }
     let err = one_line_error(&["pi", "--abs-tol", "-1e300"]);
     assert!(err.contains("-1e300") && err.len() < 200, "{err}");
+}
+
+/// π to a tolerance by default: the quarter-disk indicator is outside what the `net` bound
+/// covers (it missed ±10⁻⁴ in 14 of 40 seeds), so `pi` runs the `replicates` criterion. At 99%
+/// confidence, 40 seeds miss at most 3 times (binomial: a false failure below 10⁻³).
+#[test]
+fn pi_to_a_tolerance_meets_it_at_its_confidence() {
+    let mut misses = 0;
+    for seed in 0..40 {
+        let seed = seed.to_string();
+        let r = json(&["pi", "--abs-tol", "1e-4", "--seed", &seed, "--json"]);
+        assert_eq!(r["criterion"], "replicates");
+        let est = r["estimate"].as_f64().unwrap();
+        misses += usize::from((est - std::f64::consts::PI).abs() > 1e-4);
+    }
+    assert!(misses <= 3, "{misses} of 40 seeds missed the tolerance");
 }

@@ -61,7 +61,12 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     }
     let exact = f.exact();
     let design = &args.estimate.design;
-    if let Some(run) = args.tolerance.run(integrator.clone(), f.dim(), given)? {
+    if let Some(run) = args.tolerance.run(
+        integrator.clone(),
+        f.dim(),
+        given,
+        args.function == Family::Discontinuous,
+    )? {
         if args.state_out.is_some() {
             return Err("--state-out: a run to a tolerance has no mergeable state (its steps depend on the data); leave --state-out out or give --samples".into());
         }

@@ -177,14 +177,17 @@ fn thread_stack() -> u64 {
         .unwrap_or(2 << 20)
 }
 
-/// Starts the global worker pool with `--threads`, else `RAYON_NUM_THREADS`, else one thread per
-/// core: the count is checked the same way wherever it comes from (1 to 8 per core) and its
-/// stacks against the memory budget before any thread starts.
+/// Starts the global worker pool with `--threads`, else `RAYON_NUM_THREADS` (0 meaning one per
+/// core, as rayon reads it), else one thread per core: the count is checked the same way
+/// wherever it comes from (1 to 8 per core) and its stacks against the memory budget before any
+/// thread starts.
 fn start_threads(flag: Option<usize>) -> CliResult {
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let max = THREADS_PER_CORE * cores;
     let (source, threads) = match (flag, std::env::var("RAYON_NUM_THREADS")) {
         (Some(t), _) => ("--threads", t.to_string()),
+        // rayon's own meaning of 0: one thread per core.
+        (None, Ok(t)) if t.trim() == "0" => ("RAYON_NUM_THREADS", cores.to_string()),
         (None, Ok(t)) => ("RAYON_NUM_THREADS", t),
         (None, Err(_)) => ("", cores.to_string()),
     };

@@ -32,7 +32,10 @@ pub fn report<const N: u64>(args: &EstimateArgs<N>) -> Result<Report, Box<dyn st
 pub fn run(args: Args, given: &[String]) -> CliResult {
     let start = Instant::now();
     let json = args.estimate.output.json;
-    if let Some(run) = args.tolerance.run(args.estimate.integrator()?, 2, given)? {
+    if let Some(run) = args
+        .tolerance
+        .run(args.estimate.integrator()?, 2, given, true)?
+    {
         let r = run.run(&PiIndicator)?;
         let report = Report::new(
             &r.outputs[0].integral,

@@ -22,7 +22,8 @@ pub struct ToleranceArgs {
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
     /// clt, guaranteed (iid uniform), replicates (any randomized sampler) or net (sobol);
-    /// default net for sobol, clt for uniform, replicates otherwise.
+    /// default net for sobol (replicates for pi and the discontinuous family: the net bound
+    /// assumes a smooth integrand), clt for uniform, replicates otherwise.
     #[arg(long, value_name = "NAME")]
     pub criterion: Option<Criterion>,
 }
@@ -30,12 +31,14 @@ pub struct ToleranceArgs {
 impl ToleranceArgs {
     /// The run to a tolerance these options ask for, `None` for a fixed-size run. Options that
     /// do not apply are refused: `--max-samples` and `--criterion` without a tolerance,
-    /// `--samples` with one, `--replicates` with a criterion that takes none.
+    /// `--samples` with one, `--replicates` with a criterion that takes none. A `discontinuous`
+    /// integrand gets `replicates` instead of the default `net`.
     pub fn run(
         &self,
         integrator: Integrator,
         dim: usize,
         given: &[String],
+        discontinuous: bool,
     ) -> Result<Option<ToleranceRun>, String> {
         let is_given = |id: &str| given.iter().any(|g| g == id);
         if self.abs_tol.is_none() && self.rel_tol.is_none() {
@@ -58,6 +61,11 @@ impl ToleranceArgs {
             integrator.tolerance(self.abs_tol.unwrap_or(0.0), self.rel_tol.unwrap_or(0.0));
         if let Some(c) = self.criterion {
             run = run.criterion(c);
+        } else if discontinuous && run.resolved_criterion() == Criterion::Net {
+            // The net criterion's bound assumes Walsh coefficients that decay as a smooth
+            // integrand's do; an indicator's do not (π's quarter disk missed ±1e-4 in 14 of 40
+            // seeds). Replicates are honest for any integrand.
+            run = run.criterion(Criterion::Replicates);
         }
         if let Some(m) = self.max_samples {
             run = run.max_samples(m);

@@ -73,6 +73,37 @@ fn character_devices_are_written_through_and_kept() {
         assert!(meta.file_type().is_char_device(), "{name} was replaced");
         assert_eq!(meta.rdev(), rustix::fs::makedev(1, minor.parse().unwrap()));
     }
+    // A render whose last output cannot be written leaves none of its outputs behind, and
+    // the error names the option.
+    let o = mcint(
+        &[
+            "render",
+            "--scene",
+            "furnace",
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--spp",
+            "2",
+            "--max-depth",
+            "2",
+            "--terms",
+            "--out",
+            dir.join("ok.pfm").to_str().unwrap(),
+            "--std-error",
+            dir.join("full").to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).starts_with("error: --std-error: "));
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("ok"))
+        .collect();
+    assert!(names.is_empty(), "left behind: {names:?}");
     // A result printed to a full standard output is an error, not a panic: every command.
     let full = std::fs::OpenOptions::new()
         .write(true)

@@ -266,7 +266,7 @@ impl Run<'_> {
                 v.check(est.dim(), est.outputs()).map_err(flagged)?;
                 let mut r = v.run(est).map_err(flagged)?;
                 if let Some(path) = &args.map_out {
-                    r.map.write(path).map_err(flagged)?;
+                    r.map.write(path).map_err(|e| format!("--map-out: {e}"))?;
                 }
                 let mut report = self.report(
                     r.outputs.swap_remove(0),

@@ -92,7 +92,9 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             sampler: design.sampler,
             scramble: design.scramble(),
         };
-        IntegralState::new(problem, design.seed, exact, &r).write(path)?;
+        IntegralState::new(problem, design.seed, exact, &r)
+            .write(path)
+            .map_err(|e| format!("--state-out: {e}"))?;
     }
     let report = Report::new(
         &r,

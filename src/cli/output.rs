@@ -75,6 +75,40 @@ fn canonical(path: &Path) -> PathBuf {
         .map_or_else(|_| path.to_owned(), |f| f.join(name))
 }
 
+/// The files one command has written so far: when a later one fails, the files it created are
+/// removed again, so a failed command leaves none of its outputs behind (a file it replaced
+/// stays replaced: its old bytes are gone). Each failure names the option of its file.
+#[derive(Debug, Default)]
+pub struct Written {
+    created: Vec<PathBuf>,
+}
+
+impl Written {
+    /// Writes `path` (the output of `flag`) with `write`.
+    pub fn write<E: std::fmt::Display>(
+        &mut self,
+        flag: &str,
+        path: &Path,
+        write: impl FnOnce() -> Result<(), E>,
+    ) -> Result<(), Box<dyn Error>> {
+        let existed = std::fs::symlink_metadata(path).is_ok();
+        match write() {
+            Ok(()) => {
+                if !existed && std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+                    self.created.push(path.to_owned());
+                }
+                Ok(())
+            }
+            Err(e) => {
+                for p in self.created.drain(..) {
+                    let _ = std::fs::remove_file(p);
+                }
+                Err(format!("{flag}: {e}").into())
+            }
+        }
+    }
+}
+
 /// Writes `rows` as CSV with a header from their field names, atomically.
 pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> Result<(), Box<dyn Error>> {
     let mut bytes = Vec::new();

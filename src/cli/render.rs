@@ -141,14 +141,15 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
     let r = render(&scene, &opts, || bar.inc(1))?;
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    r.image.write(&args.out)?;
+    let mut files = super::output::Written::default();
+    files.write("--out", &args.out, || r.image.write(&args.out))?;
     let mut written = vec![args.out.clone()];
     for (t, p) in r.terms.iter().flatten().zip(&terms) {
-        t.write(p)?;
+        files.write("--terms", p, || t.write(p))?;
         written.push(p.clone());
     }
     if let (Some(img), Some(p)) = (&r.std_error, &args.std_error) {
-        img.write(p)?;
+        files.write("--std-error", p, || img.write(p))?;
         written.push(p.clone());
     }
     let (rmse, relative_mse) = match &reference {

@@ -567,3 +567,27 @@ fn pi_to_a_tolerance_meets_it_at_its_confidence() {
     }
     assert!(misses <= 3, "{misses} of 40 seeds missed the tolerance");
 }
+
+/// An estimate whose values overflow the variance has no error bar, and says so (it printed
+/// "n/a" with no warning, beside an estimate off by six orders of magnitude).
+#[test]
+fn an_overflowing_spread_is_warned() {
+    let r = json(&[
+        "integrate",
+        "--function",
+        "discontinuous",
+        "--dim",
+        "700",
+        "--samples",
+        "64",
+        "--json",
+    ]);
+    assert!(r["std_error"].is_null());
+    let warnings = r["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("overflowed")),
+        "{r}"
+    );
+}

@@ -126,6 +126,7 @@ struct Axis {
 
 /// The map's file form, checked into a [`VegasMap`] when read.
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct MapFile {
     grid: Vec<Vec<f64>>,
 }

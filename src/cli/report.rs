@@ -42,6 +42,14 @@ pub struct Report {
     pub warnings: Vec<String>,
 }
 
+/// The warning for an estimate whose error bar should exist but does not: the spread of its
+/// values overflowed (or the mean itself did), so no standard error could be computed.
+fn spread_overflowed(r: &Integral) -> Option<String> {
+    (r.unit != mcint::estimate::Unit::Deterministic && !r.estimate.std_error.is_finite()).then(|| {
+        "the spread of the values overflowed f64: there is no error estimate, and the estimate itself may be far off (the integrand's values reach beyond 1e154)".to_owned()
+    })
+}
+
 impl Report {
     pub fn new(r: &Integral, sampler: &str, seed: u64, exact: Option<f64>, elapsed_s: f64) -> Self {
         let e = r.estimate;
@@ -64,7 +72,12 @@ impl Report {
             abs_error: exact.map(|x| (e.mean - x).abs()),
             elapsed_s,
             nonfinite: (r.nonfinite > 0).then_some(r.nonfinite),
-            warnings: r.degeneracy.iter().map(|d| d.message()).collect(),
+            warnings: r
+                .degeneracy
+                .iter()
+                .map(|d| d.message())
+                .chain(spread_overflowed(r))
+                .collect(),
         }
     }
 

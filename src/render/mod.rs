@@ -44,7 +44,7 @@ mod wavefront;
 pub use camera::Camera;
 pub use image::{Image, ImageError, PFM_HEADER_MAX, PFM_MAX_BYTES, check_image_path, srgb8};
 pub use irradiance::{Irradiance, IrradianceError, IrradianceStrategy};
-pub use material::{Material, MaterialError};
+pub use material::{MAX_EMISSION, Material, MaterialError};
 pub use mesh::{MATERIAL_LIBRARY_MAX_BYTES, MESH_BYTES_PER_TRIANGLE, MESH_MAX_BYTES, MeshError};
 pub use options::{LightStrategy, RenderError, RenderOptions};
 pub use renderer::{Render, render};

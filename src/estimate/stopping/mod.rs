@@ -1,36 +1,5 @@
-//! Integration to a tolerance: "give me `∫f` to `±ε`", with the budget it may spend.
-//!
-//! The target is the error tolerance `τ(μ) = max(abs, rel·|μ|)` (QMCPy's and GAIL's): a run stops
-//! when its interval `[low, high]` at confidence `1 − α` (default 99%) is no wider than
-//! `τ(low) + τ(high)`, and then reports `½(low + high + τ(low) − τ(high))`, which lies within
-//! `τ` of every point of the interval. Four criteria decide how many points are enough:
-//!
-//! | criterion | design | rule | guarantee |
-//! |---|---|---|---|
-//! | [`Clt`](Criterion::Clt) | iid | pilot of `n₀`, variance inflated by 1.2, then the `n` the CLT asks for; again if the final interval misses (QMCPy `CubMCCLT`) | asymptotic only: a heavy-tailed integrand can stop early with a wrong interval |
-//! | [`Guaranteed`](Criterion::Guaranteed) | iid | Cantelli bound on the variance, Berry–Esseen for the mean (Hickernell, Jiang, Liu and Owen 2013; QMCPy `CubMCG`) | `P(|μ̂ − μ| ≤ τ) ≥ 1 − α` for integrands of kurtosis below the bound the pilot implies |
-//! | [`Replicates`](Criterion::Replicates) | any randomized | `R` independent randomizations, `n` doubled until the Student-t interval of the replicate means fits (QMCPy `CubQMCRepStudentT`) | asymptotic in `R` (exact for normal replicate means); degenerate replicates are reported |
-//! | [`Net`](Criterion::Net) | base-2 digital nets (Sobol) | fast Walsh transform of the evaluated prefix; the error bounded by the tail of its Walsh coefficients (Hickernell and Jiménez Rugama 2016; QMCPy `CubQMCNetG`) | deterministic, for integrands in the cone whose Walsh coefficients decay predictably; an integrand outside the cone can stop early |
-//!
-//! Extensible designs ([`Growth::Extensible`]: iid points, Sobol, Halton) grow by evaluating only
-//! the new points; fixed-size designs (jittered grids, Latin hypercubes) start again at the next
-//! valid size, and their steps say so. Every step is a pure function of the seed, evaluated in
-//! parallel and merged in a fixed order: the same bits for any number of threads.
-//!
-//! # Example
-//! ```
-//! use mcint::estimate::{Criterion, FnIntegrand, Integrator, Stop};
-//! use mcint::sampler::SamplerKind;
-//!
-//! // ∫₀¹ x² dx = 1/3 to ±1e-6 with Owen-scrambled Sobol points and the digital-net rule.
-//! let f = FnIntegrand::new(1, |x: &[f64]| x[0] * x[0]);
-//! let r = Integrator::new(SamplerKind::Sobol, 1024).tolerance(1e-6, 0.0).run(&f)?;
-//! assert_eq!((r.criterion, r.stopped), (Criterion::Net, Stop::ToleranceMet));
-//! assert!((r.outputs[0].estimate - 1.0 / 3.0).abs() <= 1e-6);
-//! # Ok::<(), mcint::estimate::IntegrateError>(())
-//! ```
-//!
-//! [`Growth::Extensible`]: crate::sampler::Growth::Extensible
+//! Integration to a tolerance: the criteria and the runs (documented on [`Criterion`], the
+//! public face of this module).
 
 mod clt;
 mod guaranteed;
@@ -50,7 +19,40 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-/// How a run decides that it has enough points (see the module docs).
+/// How a run to a tolerance decides that it has enough points: "give me `∫f` to `±ε`", with
+/// the budget it may spend.
+///
+/// The target is the error tolerance `τ(μ) = max(abs, rel·|μ|)` (QMCPy's and GAIL's): a run stops
+/// when its interval `[low, high]` at confidence `1 − α` (default 99%) is no wider than
+/// `τ(low) + τ(high)`, and then reports `½(low + high + τ(low) − τ(high))`, which lies within
+/// `τ` of every point of the interval. Four criteria decide how many points are enough:
+///
+/// | criterion | design | rule | guarantee |
+/// |---|---|---|---|
+/// | [`Clt`](Criterion::Clt) | iid | pilot of `n₀`, variance inflated by 1.2, then the `n` the CLT asks for; again if the final interval misses (QMCPy `CubMCCLT`) | asymptotic only: a heavy-tailed integrand can stop early with a wrong interval |
+/// | [`Guaranteed`](Criterion::Guaranteed) | iid | Cantelli bound on the variance, Berry–Esseen for the mean (Hickernell, Jiang, Liu and Owen 2013; QMCPy `CubMCG`) | `P(|μ̂ − μ| ≤ τ) ≥ 1 − α` for integrands of kurtosis below the bound the pilot implies |
+/// | [`Replicates`](Criterion::Replicates) | any randomized | `R` independent randomizations, `n` doubled until the Student-t interval of the replicate means fits (QMCPy `CubQMCRepStudentT`) | asymptotic in `R` (exact for normal replicate means); degenerate replicates are reported |
+/// | [`Net`](Criterion::Net) | base-2 digital nets (Sobol) | fast Walsh transform of the evaluated prefix; the error bounded by the tail of its Walsh coefficients (Hickernell and Jiménez Rugama 2016; QMCPy `CubQMCNetG`) | deterministic, for integrands in the cone whose Walsh coefficients decay predictably; an integrand outside the cone (an indicator, such as π's quarter disk) can stop early with an interval that misses |
+///
+/// Extensible designs ([`Growth::Extensible`]: iid points, Sobol, Halton) grow by evaluating only
+/// the new points; fixed-size designs (jittered grids, Latin hypercubes) start again at the next
+/// valid size, and their steps say so. Every step is a pure function of the seed, evaluated in
+/// parallel and merged in a fixed order: the same bits for any number of threads.
+///
+/// # Example
+/// ```
+/// use mcint::estimate::{Criterion, FnIntegrand, Integrator, Stop};
+/// use mcint::sampler::SamplerKind;
+///
+/// // ∫₀¹ x² dx = 1/3 to ±1e-6 with Owen-scrambled Sobol points and the digital-net rule.
+/// let f = FnIntegrand::new(1, |x: &[f64]| x[0] * x[0]);
+/// let r = Integrator::new(SamplerKind::Sobol, 1024).tolerance(1e-6, 0.0).run(&f)?;
+/// assert_eq!((r.criterion, r.stopped), (Criterion::Net, Stop::ToleranceMet));
+/// assert!((r.outputs[0].estimate - 1.0 / 3.0).abs() <= 1e-6);
+/// # Ok::<(), mcint::estimate::IntegrateError>(())
+/// ```
+///
+/// [`Growth::Extensible`]: crate::sampler::Growth::Extensible
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Criterion {

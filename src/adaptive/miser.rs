@@ -482,3 +482,10 @@ impl Miser {
         Ok(())
     }
 }
+
+/// A one-screen summary: each output, the evaluations, the warnings.
+impl std::fmt::Display for MiserResult {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        super::result::summary(f, &self.outputs, self.evaluations, &self.warnings)
+    }
+}

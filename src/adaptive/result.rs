@@ -4,6 +4,7 @@ use super::warning::AdaptiveWarning;
 use super::weighted_average::{IterationEstimate, WeightedAverage};
 use crate::estimate::Estimate;
 use serde::{Deserialize, Serialize};
+use std::fmt;
 
 /// Below this Q the iterations are taken to disagree (see [`WeightedAverage`]).
 pub const MIN_Q: f64 = 0.05;
@@ -73,4 +74,42 @@ impl AdaptiveIntegral {
                 q: self.q,
             })
     }
+}
+
+/// One line: the estimate with its standard error, the kept iterations and their consistency.
+impl fmt::Display for AdaptiveIntegral {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ± {:.3e}",
+            self.estimate.mean, self.estimate.std_error
+        )?;
+        let kept = self.iterations.len() - self.warmup as usize;
+        if kept >= 2 {
+            write!(
+                f,
+                " from {kept} iterations (χ²/dof {:.2}, Q {:.2})",
+                self.chi2_dof, self.q
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Every output's line, the evaluations spent and the warnings, one screen: what
+/// [`VegasResult`](super::VegasResult) and [`MiserResult`](super::MiserResult) print.
+pub(crate) fn summary(
+    f: &mut fmt::Formatter<'_>,
+    outputs: &[AdaptiveIntegral],
+    evaluations: u64,
+    warnings: &[AdaptiveWarning],
+) -> fmt::Result {
+    for (j, o) in outputs.iter().enumerate() {
+        writeln!(f, "output {j}: {o}")?;
+    }
+    write!(f, "{evaluations} evaluations")?;
+    for w in warnings {
+        write!(f, "\nwarning: {w}")?;
+    }
+    Ok(())
 }

@@ -67,6 +67,8 @@ pub const MAX_EVALS: u64 = 1 << 40;
 /// let r = Vegas::new(20_000).iterations(5).warmup(3).seed(1).run(&peak).unwrap();
 /// let e = r.outputs[0].estimate;
 /// assert!((e.mean - 1.0).abs() < 5.0 * e.std_error && e.std_error < 1e-2);
+/// // A one-screen summary: "output 0: 1.00… ± … from 5 iterations (χ²/dof …)", evaluations.
+/// assert!(r.to_string().contains("from 5 iterations") && r.to_string().contains("evaluations"));
 /// ```
 #[derive(Clone, Debug)]
 pub struct Vegas {
@@ -656,4 +658,11 @@ fn resized(map: &VegasMap, increments: &[usize]) -> Result<VegasMap, AdaptiveErr
         })
         .collect::<Result<Vec<_>, AdaptiveError>>()?;
     VegasMap::from_grid(grid)
+}
+
+/// A one-screen summary: each output, the evaluations, the warnings.
+impl std::fmt::Display for VegasResult {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        super::result::summary(f, &self.outputs, self.evaluations, &self.warnings)
+    }
 }

@@ -4,6 +4,7 @@ use super::degeneracy::Degeneracy;
 use super::interval::Estimate;
 use super::mean_var::MeanVar;
 use serde::{Deserialize, Serialize};
+use std::fmt;
 
 /// What one unit of [`Integral::units`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -150,5 +151,40 @@ impl Integral {
             Some(d) => merged.with_degeneracy(d),
             None => merged,
         })
+    }
+}
+
+/// A one-screen summary: the estimate with its standard error and 95% interval, the points
+/// behind it, and any warning.
+///
+/// ```
+/// use mcint::estimate::{FnIntegrand, Integrator};
+/// use mcint::sampler::SamplerKind;
+///
+/// let f = FnIntegrand::new(1, |x: &[f64]| x[0]);
+/// let r = Integrator::new(SamplerKind::Sobol, 256).run(&f).unwrap().remove(0);
+/// let text = r.to_string();
+/// assert!(text.starts_with("0.5") && text.contains("95% CI") && text.contains("256 × 16"));
+/// ```
+impl fmt::Display for Integral {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.estimate;
+        if e.std_error.is_finite() {
+            let (lo, hi) = e.interval(0.95);
+            write!(f, "{} ± {:.3e} (95% CI [{lo}, {hi}])", e.mean, e.std_error)?;
+        } else {
+            write!(f, "{} (no error estimate)", e.mean)?;
+        }
+        match self.unit {
+            Unit::Samples => write!(f, ", {} iid samples", self.samples)?,
+            _ => write!(f, ", {} × {} replicates", self.samples, self.replicates)?,
+        }
+        if self.nonfinite > 0 {
+            write!(f, ", {} non-finite left out", self.nonfinite)?;
+        }
+        if let Some(d) = &self.degeneracy {
+            write!(f, "\nwarning: {}", d.message())?;
+        }
+        Ok(())
     }
 }

@@ -49,6 +49,7 @@ use std::str::FromStr;
 /// let r = Integrator::new(SamplerKind::Sobol, 1024).tolerance(1e-6, 0.0).run(&f)?;
 /// assert_eq!((r.criterion, r.stopped), (Criterion::Net, Stop::ToleranceMet));
 /// assert!((r.outputs[0].estimate - 1.0 / 3.0).abs() <= 1e-6);
+/// assert!(r.to_string().contains("net: tolerance met after"));
 /// # Ok::<(), mcint::estimate::IntegrateError>(())
 /// ```
 ///
@@ -191,6 +192,36 @@ pub struct StoppedIntegral {
     /// What the result should be read with ([`Warning::DesignLimit`] when the design's size,
     /// not the budget, ended the run).
     pub warnings: Vec<Warning>,
+}
+
+/// A one-screen summary: each output's value and interval against its tolerance, how the run
+/// ended, what it spent, and its warnings.
+impl fmt::Display for StoppedIntegral {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (j, o) in self.outputs.iter().enumerate() {
+            let (lo, hi) = o.interval();
+            writeln!(
+                f,
+                "output {j}: {} in [{lo}, {hi}] ({:.0}% confidence), tolerance {:.3e}{}",
+                o.estimate,
+                100.0 * self.confidence,
+                o.tolerance,
+                if o.met { "" } else { " not met" }
+            )?;
+        }
+        write!(
+            f,
+            "{}: {} after {} evaluations in {} steps",
+            self.criterion,
+            self.stopped,
+            self.samples_used,
+            self.steps.len()
+        )?;
+        for w in &self.warnings {
+            write!(f, "\nwarning: {w}")?;
+        }
+        Ok(())
+    }
 }
 
 /// Why a run to a tolerance cannot start.

@@ -3,6 +3,7 @@
 
 mod cli;
 
+use std::io::Write;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -20,7 +21,14 @@ fn main() -> ExitCode {
             if reason.contains("Broken pipe") {
                 std::process::exit(0);
             }
-            eprintln!("error: cannot write the result to standard output: {reason}");
+            let _ = writeln!(
+                std::io::stderr(),
+                "error: cannot write the result to standard output: {reason}"
+            );
+            std::process::exit(2);
+        }
+        // Standard error itself failing (full, closed pipe): nothing can be said; exit 2.
+        if message.starts_with("failed printing to stderr") {
             std::process::exit(2);
         }
         default_hook(info);

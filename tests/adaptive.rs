@@ -67,7 +67,8 @@ fn vegas_approaches_zero_variance_on_a_separable_integrand() {
     let plain = Integrator::new(SamplerKind::Uniform, 20_000)
         .seed(2)
         .run(&est)
-        .unwrap()[0]
+        .unwrap()
+        .remove(0)
         .estimate
         .std_error;
     assert!(
@@ -133,7 +134,8 @@ fn miser_beats_plain_monte_carlo_on_a_discontinuous_function() {
             Integrator::new(SamplerKind::Uniform, n)
                 .seed(seed)
                 .run(&est)
-                .unwrap()[0]
+                .unwrap()
+                .remove(0)
                 .estimate
                 .mean
         })

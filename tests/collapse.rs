@@ -37,7 +37,8 @@ fn a_step_no_replicate_hits_is_reported_and_covered() {
         let r = Integrator::new(SamplerKind::Sobol, 65536)
             .seed(seed)
             .run(&est)
-            .unwrap()[0];
+            .unwrap()
+            .remove(0);
         let (lo, hi) = r.estimate.interval(0.95);
         covered += usize::from(lo <= exact && exact <= hi);
         if let Some(Degeneracy::Collapsed {
@@ -65,11 +66,16 @@ fn smooth_results_are_unchanged() {
         for seed in 0..25 {
             let light = sphere(IrradianceStrategy::Light).estimator().unwrap();
             for r in [
-                Integrator::new(kind, 16384).seed(seed).run(&light).unwrap()[0],
+                Integrator::new(kind, 16384)
+                    .seed(seed)
+                    .run(&light)
+                    .unwrap()
+                    .remove(0),
                 Integrator::new(kind, 16384)
                     .seed(seed)
                     .run(&smooth)
-                    .unwrap()[0],
+                    .unwrap()
+                    .remove(0),
             ] {
                 assert_eq!(r.degeneracy, None, "{kind} seed {seed}");
                 assert_eq!(
@@ -88,13 +94,15 @@ fn replicates_without_any_spread_say_so() {
     let zero = FnIntegrand::new(2, |_: &[f64]| 0.0);
     let r = Integrator::new(SamplerKind::Sobol, 4096)
         .run(&zero)
-        .unwrap()[0];
+        .unwrap()
+        .remove(0);
     assert_eq!(r.degeneracy, Some(Degeneracy::Constant));
     // Merged with a second run, the warning stays.
     let again = Integrator::new(SamplerKind::Sobol, 4096)
         .seed(1)
         .run(&zero)
-        .unwrap()[0];
+        .unwrap()
+        .remove(0);
     assert_eq!(
         r.merge(&again).unwrap().degeneracy,
         Some(Degeneracy::Constant)

@@ -37,7 +37,7 @@ fn the_integrator_takes_a_users_design() {
     };
     let r = on(2);
     assert_eq!(r, on(1));
-    let r = r[0];
+    let r = &r[0];
     assert_eq!((r.unit, r.replicates), (Unit::Replicates, 16));
     let (lo, hi) = r.estimate.interval(0.999);
     assert!(lo <= exact && exact <= hi, "[{lo}, {hi}] against {exact}");

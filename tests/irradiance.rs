@@ -204,7 +204,8 @@ fn variances_order_as_theory_predicts_for_a_small_bright_light() {
         let est = irradiance(light, DVec3::ZERO, DVec3::Z, Strategy::Light).unwrap();
         Integrator::new(SamplerKind::Uniform, 1 << 16)
             .run(&est)
-            .unwrap()[0]
+            .unwrap()
+            .remove(0)
             .estimate
             .mean
     });
@@ -237,7 +238,8 @@ fn variances_order_as_theory_predicts_for_a_small_bright_light() {
         Integrator::new(SamplerKind::Uniform, 1 << 16)
             .seed(2)
             .run(&est)
-            .unwrap()[0]
+            .unwrap()
+            .remove(0)
             .units
             .variance()
             .unwrap()

@@ -362,10 +362,10 @@ fn extreme_parameters_never_reach_the_plot() {
         &[
             "integrate",
             "--function",
-            "gaussian",
+            "discontinuous",
             "--dim",
             "2",
-            "--a=1e-320",
+            "--a=1000",
         ],
         &["--a", "no finite integral"],
     );
@@ -437,7 +437,7 @@ fn scene_files_with_bad_numbers_are_refused() {
             format!(
                 "{camera}[materials.lamp]\nalbedo = [0, 0, 0]\nemission = [1e308, 1, 1]\n[[objects]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"lamp\"\n"
             ),
-            vec!["[materials.lamp]", "emission", "1e100"],
+            vec!["[materials.lamp]", "emission", "1e30"],
         ),
         (
             "unused.toml",

@@ -482,7 +482,8 @@ fn irradiance_in_the_disk_over_plane_scene_matches_the_closed_form() {
             let est = Integrator::new(SamplerKind::Uniform, 1 << 16)
                 .seed(3)
                 .run(&e)
-                .unwrap()[0]
+                .unwrap()
+                .remove(0)
                 .estimate;
             assert!(
                 (est.mean - exact).abs() <= 5.0 * est.std_error,
@@ -528,7 +529,8 @@ fn mcint_irradiance_and_the_renderer_share_one_light_path() {
             Integrator::new(SamplerKind::Sobol, 4096)
                 .seed(7)
                 .run(e)
-                .unwrap()[0]
+                .unwrap()
+                .remove(0)
                 .estimate
         };
         let light = Light::disk(center, -DVec3::Z, radius, DVec3::splat(l)).unwrap();
@@ -586,7 +588,8 @@ fn mcint_irradiance_and_the_renderer_share_one_light_path() {
     .unwrap();
     let irr = Integrator::new(SamplerKind::Uniform, 1 << 16)
         .run(&e)
-        .unwrap()[0]
+        .unwrap()
+        .remove(0)
         .estimate;
     let (pixel, pixel_se) = (px.image.get(0, 0).x, px.std_error.unwrap().get(0, 0).x);
     let want = 0.5 / std::f64::consts::PI * irr.mean;

@@ -117,7 +117,7 @@ pub struct StoppedReport {
 impl StoppedReport {
     /// The report of output 0 of `r`.
     pub fn new(r: &StoppedIntegral, args: &ToleranceArgs, mut report: Report) -> Self {
-        let o = r.outputs[0];
+        let o = &r.outputs[0];
         report.estimate = o.estimate;
         let (low, high) = o.interval();
         report.ci_low = Some(low);

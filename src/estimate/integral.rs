@@ -19,7 +19,7 @@ pub enum Unit {
 }
 
 /// One output's integral estimate.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Integral {
     /// The estimate with its standard error (NaN for deterministic designs), degrees of freedom
     /// and total sample count.
@@ -39,6 +39,35 @@ pub struct Integral {
     /// [`Degeneracy`]); the standard error is then the conservative one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub degeneracy: Option<Degeneracy>,
+    /// The seeds of the runs whose points this holds, sorted: what makes two results
+    /// independent. Empty for one built from units of unknown origin.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seeds: Vec<u64>,
+}
+
+/// Why two integrals cannot be merged.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MergeError {
+    /// Both hold points of one seed: the same random streams would count twice (a result merged
+    /// with itself, or two runs with one seed), and the interval would shrink by `√2` without
+    /// covering.
+    #[error(
+        "both results hold the points of seed {seed}: merging them counts the same random streams twice; run the second part with another seed"
+    )]
+    SharedSeed {
+        /// A seed both hold.
+        seed: u64,
+    },
+    /// The two are not estimates of one kind: different units, points per replicate of a
+    /// replicated design, or a deterministic design (which has no error to combine).
+    #[error(
+        "the results do not combine: deterministic designs have no error to merge, and replicated results need the same points per replicate"
+    )]
+    Incompatible,
+    /// The merged counts would not fit their types.
+    #[error("the merged counts of samples or replicates would overflow")]
+    TooLarge,
 }
 
 impl Integral {
@@ -74,6 +103,7 @@ impl Integral {
             replicates,
             nonfinite,
             degeneracy: None,
+            seeds: Vec::new(),
         }
         .widened()
     }
@@ -103,32 +133,77 @@ impl Integral {
         self
     }
 
+    /// The integral marked as holding the points of `seed` (the integrator marks its results).
+    #[must_use]
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seeds = vec![seed];
+        self
+    }
+
     /// Combines two independent estimates of the same integral (e.g. runs with different seeds
-    /// on different machines): their units are merged with Chan's update.
+    /// on different machines): their units are merged with Chan's update, and the result holds
+    /// both parts' seeds.
     ///
-    /// Returns `None` if the two are not of the same kind (unit, and points per replicate for
-    /// replicated designs), or if the merged counts (samples, replicates, their product, or
-    /// the non-finite samples) would not fit their types.
-    pub fn merge(&self, other: &Integral) -> Option<Integral> {
+    /// # Errors
+    /// [`MergeError::SharedSeed`] when the two hold points of one seed (a result merged with
+    /// itself, or two runs of one seed: not independent), [`MergeError::Incompatible`] when
+    /// they are not of one kind (unit, and points per replicate for replicated designs), and
+    /// [`MergeError::TooLarge`] when the merged counts would not fit their types.
+    ///
+    /// ```
+    /// use mcint::estimate::{FnIntegrand, Integrator, MergeError};
+    /// use mcint::sampler::SamplerKind;
+    ///
+    /// let f = FnIntegrand::new(2, |x: &[f64]| x[0] * x[1]);
+    /// let run = |seed| Integrator::new(SamplerKind::Sobol, 256).seed(seed).run(&f).unwrap().remove(0);
+    /// let (a, b) = (run(1), run(2));
+    /// let both = a.merge(&b).unwrap();
+    /// assert_eq!((both.replicates, both.seeds.as_slice()), (32, &[1, 2][..]));
+    /// assert_eq!(a.merge(&a), Err(MergeError::SharedSeed { seed: 1 }));
+    /// assert_eq!(both.merge(&run(2)), Err(MergeError::SharedSeed { seed: 2 }));
+    /// ```
+    pub fn merge(&self, other: &Integral) -> Result<Integral, MergeError> {
+        if let Some(&seed) = self
+            .seeds
+            .iter()
+            .find(|s| other.seeds.binary_search(s).is_ok())
+        {
+            return Err(MergeError::SharedSeed { seed });
+        }
         if self.unit != other.unit
             || self.unit == Unit::Deterministic
             || (self.unit == Unit::Replicates && self.samples != other.samples)
         {
-            return None;
+            return Err(MergeError::Incompatible);
         }
         let units = self.units.merged(other.units);
         let (samples, replicates) = match self.unit {
-            Unit::Samples => (self.samples.checked_add(other.samples)?, 1),
-            _ => (self.samples, self.replicates.checked_add(other.replicates)?),
+            Unit::Samples => (
+                self.samples
+                    .checked_add(other.samples)
+                    .ok_or(MergeError::TooLarge)?,
+                1,
+            ),
+            _ => (
+                self.samples,
+                self.replicates
+                    .checked_add(other.replicates)
+                    .ok_or(MergeError::TooLarge)?,
+            ),
         };
-        let nonfinite = self.nonfinite.checked_add(other.nonfinite)?;
+        let nonfinite = self
+            .nonfinite
+            .checked_add(other.nonfinite)
+            .ok_or(MergeError::TooLarge)?;
         if samples
             .checked_mul(u64::from(replicates))
             .is_none_or(|all| all < nonfinite)
         {
-            return None;
+            return Err(MergeError::TooLarge);
         }
-        let merged = Integral::from_units(units, self.unit, samples, replicates, nonfinite);
+        let mut merged = Integral::from_units(units, self.unit, samples, replicates, nonfinite);
+        merged.seeds = self.seeds.iter().chain(&other.seeds).copied().collect();
+        merged.seeds.sort_unstable();
         // A collapse stays reported, with the within-design variance pooled over both runs
         // (a run without one lends the other's).
         let within = |i: &Integral| match i.degeneracy {
@@ -147,7 +222,7 @@ impl Integral {
             let b = within(other).unwrap_or(*within_variance);
             *within_variance = (a * ra + b * rb) / (ra + rb);
         }
-        Some(match degeneracy {
+        Ok(match degeneracy {
             Some(d) => merged.with_degeneracy(d),
             None => merged,
         })

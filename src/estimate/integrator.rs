@@ -396,7 +396,8 @@ impl Integrator {
                         .collect(),
                     _ => per_replicate[0].acc[j],
                 };
-                let integral = Integral::from_units(units, unit, n, replicates, nonfinite);
+                let integral = Integral::from_units(units, unit, n, replicates, nonfinite)
+                    .with_seed(self.seed);
                 match unit {
                     Unit::Replicates => {
                         match degeneracy::check(per_replicate, n, prefix, j, &info) {

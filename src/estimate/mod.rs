@@ -32,7 +32,7 @@ pub use control_variate::ControlVariate;
 pub use degeneracy::Degeneracy;
 pub use error::IntegrateError;
 pub use evaluate::evaluate_design;
-pub use integral::{Integral, Unit};
+pub use integral::{Integral, MergeError, Unit};
 pub use integrator::{DEFAULT_REPLICATES, Integrator, MAX_REPLICATES, NonFinitePolicy};
 pub use interval::Estimate;
 pub use mean_var::MeanVar;

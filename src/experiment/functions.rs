@@ -410,9 +410,9 @@ impl TestFunction {
                     size += 1.0 / (1.0 + sub);
                 }
                 // Inclusion–exclusion cancels: terms of size `size` sum to `sum`. Where the
-                // rounding left in the sum could reach 10⁻⁹ of it (small `a`), no exact value
+                // rounding left in the sum could reach 10⁻¹² of it (small `a`), no exact value
                 // is claimed rather than a wrong one.
-                if size * f64::EPSILON * (2 * d) as f64 > 1e-9 * sum.abs() {
+                if size * f64::EPSILON * (2 * d) as f64 > 1e-12 * sum.abs() {
                     return None;
                 }
                 let factorial: f64 = (1..=d).map(|k| k as f64).product();
@@ -428,9 +428,10 @@ impl TestFunction {
                 }
             }),
             // (2 − e^{−au} − e^{−a(1−u)})/a through expm1: no cancellation for small `a`.
+            // Below 10⁻⁸, 1 − a(u² + (1 − u)²)/2 + O(a²) (expm1 of a subnormal loses digits).
             Family::Continuous => per(&|a, u| {
-                if a == 0.0 {
-                    1.0
+                if a.abs() < 1e-8 {
+                    1.0 - a * (u * u + (1.0 - u) * (1.0 - u)) / 2.0
                 } else {
                     -((-a * u).exp_m1() + (-a * (1.0 - u)).exp_m1()) / a
                 }

@@ -499,6 +499,7 @@ impl IntegralState {
     pub fn integral(&self) -> Integral {
         let e = self.integral;
         Integral::from_units(e.units, e.unit, e.samples, e.replicates, e.nonfinite)
+            .with_seed(self.seed)
     }
 
     /// Writes the state as pretty JSON, atomically.
@@ -840,7 +841,10 @@ impl Merger {
             }));
         }
         let key = DataKey::of(&e);
-        if let Some(&k) = self.seen_data.get(&key) {
+        // Data with no spread (a constant integrand) is the same under every seed: a copy
+        // cannot be told from an independent run, and counting it twice changes nothing.
+        let spread = e.units.m2() != 0.0;
+        if let Some(&k) = self.seen_data.get(&key).filter(|_| spread) {
             return Err(StateError::Duplicate {
                 path,
                 other: self.paths[k].clone(),
@@ -906,13 +910,15 @@ impl Merger {
                 m2,
             });
         }
-        let integral = Integral::from_units(
+        let mut integral = Integral::from_units(
             units,
             self.first.integral.unit,
             self.samples,
             self.replicates,
             self.nonfinite,
         );
+        integral.seeds = self.seeds.clone();
+        integral.seeds.sort_unstable();
         Ok(Merged {
             integral,
             seeds: self.seeds,

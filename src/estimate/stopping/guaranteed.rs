@@ -170,7 +170,7 @@ pub(super) fn run(
         let outputs: Vec<_> = integrals
             .iter()
             .zip(&sigma_up)
-            .map(|(i, &s)| cx.bound(*i, bounds.half_width(n, alpha, s)))
+            .map(|(i, &s)| cx.bound(i.clone(), bounds.half_width(n, alpha, s)))
             .collect();
         // The next ε: the tolerance at the end of the interval nearest zero, at most half the
         // last ε so that the loop ends.

@@ -149,7 +149,7 @@ pub struct Step {
 }
 
 /// One output's result.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Bounded {
     /// The reported value, `½(low + high + τ(low) − τ(high))`.
     pub estimate: f64,
@@ -556,7 +556,7 @@ impl Context<'_> {
             .iter()
             .map(|i| {
                 let (low, high) = i.estimate.interval(1.0 - self.alpha);
-                self.bound(*i, 0.5 * (high - low))
+                self.bound(i.clone(), 0.5 * (high - low))
             })
             .collect()
     }
@@ -583,7 +583,7 @@ impl StoppedIntegral {
     /// Records a step: its outputs become the result, output 0 goes into the step list, and the
     /// run counts as stopped by the tolerance when every output met it.
     fn record(&mut self, outputs: Vec<Bounded>, n: u64, restart: bool) {
-        let first = outputs[0];
+        let first = &outputs[0];
         self.steps.push(Step {
             n,
             estimate: first.estimate,

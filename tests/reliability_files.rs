@@ -566,6 +566,16 @@ fn pi_to_a_tolerance_meets_it_at_its_confidence() {
         misses += usize::from((est - std::f64::consts::PI).abs() > 1e-4);
     }
     assert!(misses <= 3, "{misses} of 40 seeds missed the tolerance");
+    // Asked for by name, the net criterion runs, and says its bound does not cover π.
+    let r = json(&["pi", "--abs-tol", "1e-4", "--criterion", "net", "--json"]);
+    assert_eq!(r["criterion"], "net");
+    assert!(
+        r["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("smooth integrand"),
+        "{r}"
+    );
 }
 
 /// An estimate whose values overflow the variance has no error bar, and says so (it printed
@@ -583,6 +593,26 @@ fn an_overflowing_spread_is_warned() {
         "--json",
     ]);
     assert!(r["std_error"].is_null());
+    let warnings = r["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("overflowed")),
+        "{r}"
+    );
+    // MISER's error bar overflows the same way: it once printed [-inf, inf] with no warning.
+    let r = json(&[
+        "integrate",
+        "--function",
+        "discontinuous",
+        "--dim",
+        "700",
+        "--method",
+        "miser",
+        "--evals",
+        "64",
+        "--json",
+    ]);
     let warnings = r["warnings"].as_array().unwrap();
     assert!(
         warnings

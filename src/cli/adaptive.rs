@@ -326,7 +326,13 @@ impl Run<'_> {
             regions: None,
             stopped: None,
             nonfinite: (nonfinite > 0).then_some(nonfinite),
-            warnings: warnings.iter().map(ToString::to_string).collect(),
+            warnings: warnings
+                .iter()
+                .map(ToString::to_string)
+                .chain((!o.estimate.std_error.is_finite()).then(|| {
+                    "the error estimate overflowed f64: there is none, and the estimate itself may be far off (the integrand's values reach beyond 1e154)".to_owned()
+                }))
+                .collect(),
         }
     }
 }

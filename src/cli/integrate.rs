@@ -78,9 +78,13 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             exact,
             super::seconds(start),
         );
-        return Ok(
-            StoppedReport::new(&r, &args.tolerance, report).print(args.estimate.output.json)?
-        );
+        return Ok(StoppedReport::new(
+            &r,
+            &args.tolerance,
+            args.function == Family::Discontinuous,
+            report,
+        )
+        .print(args.estimate.output.json)?);
     }
     let r = integrator.integrate(|x| f.eval(x), &cube)?;
     if let Some(path) = &args.state_out {

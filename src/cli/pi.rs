@@ -44,7 +44,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             Some(PI),
             super::seconds(start),
         );
-        return Ok(StoppedReport::new(&r, &args.tolerance, report).print(json)?);
+        return Ok(StoppedReport::new(&r, &args.tolerance, true, report).print(json)?);
     }
     Ok(report(&args.estimate)?.print(json)?)
 }

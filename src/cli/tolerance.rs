@@ -115,8 +115,14 @@ pub struct StoppedReport {
 }
 
 impl StoppedReport {
-    /// The report of output 0 of `r`.
-    pub fn new(r: &StoppedIntegral, args: &ToleranceArgs, mut report: Report) -> Self {
+    /// The report of output 0 of `r`; a `discontinuous` integrand run by an explicit `net`
+    /// criterion is warned.
+    pub fn new(
+        r: &StoppedIntegral,
+        args: &ToleranceArgs,
+        discontinuous: bool,
+        mut report: Report,
+    ) -> Self {
         let o = &r.outputs[0];
         report.estimate = o.estimate;
         let (low, high) = o.interval();
@@ -126,6 +132,11 @@ impl StoppedReport {
         report
             .warnings
             .extend(r.warnings.iter().map(ToString::to_string));
+        if args.criterion == Some(Criterion::Net) && discontinuous {
+            report.warnings.push(
+                "the net criterion's bound assumes a smooth integrand, and this one is an indicator: its interval can miss (for pi, 14 of 40 seeds at ±1e-4); the replicates criterion is honest here".to_owned(),
+            );
+        }
         StoppedReport {
             report,
             criterion: r.criterion,

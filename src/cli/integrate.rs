@@ -21,7 +21,8 @@ pub struct Args {
     params: FunctionArgs,
     #[command(flatten)]
     estimate: EstimateArgs<4096>,
-    /// Leave NaN/infinite values out of the average and report their count (default: error).
+    /// Report NaN/infinite values instead of stopping at them: plain runs leave them out of the
+    /// average, VEGAS and MISER count them as 0 (default: error).
     #[arg(long)]
     count_nonfinite: bool,
     /// Write the accumulated state here, for `mcint merge`.

@@ -172,22 +172,31 @@ pub fn read_input(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
 }
 
 /// Opens an input for reading. A FIFO is opened without waiting for a writer (which might never
-/// come): with none it reads as empty, and then blocks on reads as usual once opened.
+/// come): with none it reads as empty.
 fn open_input(path: &Path) -> std::io::Result<File> {
     #[cfg(target_os = "linux")]
     {
-        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        use std::os::unix::fs::FileTypeExt;
         if std::fs::metadata(path)?.file_type().is_fifo() {
-            let file = std::fs::OpenOptions::new()
-                .read(true)
-                .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
-                .open(path)?;
-            let flags = rustix::fs::fcntl_getfl(&file)?;
-            rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
-            return Ok(file);
+            return open_fifo(std::fs::OpenOptions::new().read(true), path);
         }
     }
     File::open(path)
+}
+
+/// Opens a FIFO with `options` without waiting for the other end (`O_NONBLOCK`), then makes it
+/// blocking for the reads or writes that follow. Opening the write end with no reader fails
+/// with `ENXIO`.
+#[cfg(target_os = "linux")]
+fn open_fifo(options: &mut std::fs::OpenOptions, path: &Path) -> std::io::Result<File> {
+    use rustix::fs::OFlags;
+    use std::os::unix::fs::OpenOptionsExt;
+    let file = options
+        .custom_flags(OFlags::NONBLOCK.bits() as i32)
+        .open(path)?;
+    let flags = rustix::fs::fcntl_getfl(&file)?;
+    rustix::fs::fcntl_setfl(&file, flags - OFlags::NONBLOCK)?;
+    Ok(file)
 }
 
 /// [`read_input`] for a text file.
@@ -525,9 +534,7 @@ fn open_through(path: &Path, p: &Path, fifo: bool) -> Result<File, OutputError> 
     options.write(true);
     #[cfg(target_os = "linux")]
     if fifo {
-        use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32);
-        let file = options.open(p).map_err(|e| {
+        return open_fifo(&mut options, p).map_err(|e| {
             if e.raw_os_error() == Some(rustix::io::Errno::NXIO.raw_os_error()) {
                 OutputError::NoReader {
                     path: path.to_owned(),
@@ -535,11 +542,7 @@ fn open_through(path: &Path, p: &Path, fifo: bool) -> Result<File, OutputError> 
             } else {
                 OutputError::io(path, &e)
             }
-        })?;
-        let flags = rustix::fs::fcntl_getfl(&file).map_err(|e| OutputError::io(path, &e.into()))?;
-        rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)
-            .map_err(|e| OutputError::io(path, &e.into()))?;
-        return Ok(file);
+        });
     }
     let _ = fifo;
     options.open(p).map_err(|e| OutputError::io(path, &e))

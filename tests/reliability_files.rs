@@ -40,6 +40,12 @@ fn leftovers(dir: &Path) -> Vec<String> {
         .collect()
 }
 
+/// Makes a FIFO at `path`.
+fn mkfifo(path: &Path) {
+    let made = Command::new("mkfifo").arg(path).status().unwrap();
+    assert!(made.success(), "mkfifo {}", path.display());
+}
+
 fn is_root() -> bool {
     rustix::process::geteuid().is_root()
 }
@@ -139,13 +145,7 @@ fn character_devices_are_written_through_and_kept() {
 fn fifos_are_streamed_to_or_refused() {
     let dir = temp_dir("fifo");
     let fifo = dir.join("pipe.json");
-    assert!(
-        Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     let err = {
         let start = Instant::now();
         let o = state_run(&fifo);
@@ -332,13 +332,7 @@ fn killed_writes_leave_nothing_behind() {
 fn endless_inputs_are_refused() {
     let dir = temp_dir("endless");
     let fifo = dir.join("zero.json");
-    assert!(
-        Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     let writer = {
         let fifo = fifo.clone();
         std::thread::spawn(move || {
@@ -365,9 +359,9 @@ fn endless_inputs_are_refused() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Runs `args` under a 4 GiB address-space limit for `seconds` and reports whether it was still
-/// running then (not aborted or refused) and its resident memory, KiB.
-fn still_running_under_limit(args: &[&str], seconds: u64) -> (bool, u64) {
+/// Runs `args` under a 4 GiB address-space limit for `seconds`, requires it to be still running
+/// then (not aborted or refused), and returns its resident memory, KiB.
+fn still_running_under_limit(args: &[&str], seconds: u64) -> u64 {
     let mut child = Command::new("sh")
         .arg("-c")
         .arg(format!(
@@ -395,7 +389,7 @@ fn still_running_under_limit(args: &[&str], seconds: u64) -> (bool, u64) {
         "{args:?} ended early: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    (running, rss)
+    rss
 }
 
 /// Plain and stratified integration of any size stream in constant memory: 2^40 uniform points
@@ -436,7 +430,7 @@ fn integration_of_any_size_runs_in_constant_memory() {
             "1099511627776",
         ],
     ] {
-        let (_, rss) = still_running_under_limit(args, 2);
+        let rss = still_running_under_limit(args, 2);
         assert!(rss < 200 * 1024, "{args:?}: {rss} KiB resident");
     }
 }

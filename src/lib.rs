@@ -41,6 +41,7 @@
 //! | module | what it holds | start with |
 //! |---|---|---|
 //! | [`name`], [`memory`], [`io`], [`stream`] | names of choices, the memory budget, files written atomically and read with a cap, keys of random streams | [`io::write_atomic`], [`memory::check`] |
+//! | [`work`] | blocks of a run computed here, as shards, or over MPI, with checkpoints; the same bits anywhere | [`work::Executor`] |
 //! | [`sampler`] | iid, stratified, Latin hypercube, Sobol and Halton designs, pure functions of `(seed, n, index)`; [`sampler::Design`] for your own | [`sampler::SamplerKind`] |
 //! | [`discrepancy`] | the centered, wrap-around, mixture and L2-star discrepancies of `scipy.stats.qmc` | [`discrepancy::discrepancy`] |
 //! | [`warp`] | maps from the square to disks, spheres, triangles, the normal law; a χ² harness | [`warp::chi2`] |
@@ -87,6 +88,7 @@ pub mod render;
 pub mod sampler;
 pub mod stream;
 pub mod warp;
+pub mod work;
 
 pub use glam;
 pub use rand;

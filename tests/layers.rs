@@ -7,12 +7,13 @@ use std::path::Path;
 
 /// The library's modules, lowest first: core utilities, the core (samplers, warps, estimators,
 /// discrepancies), then geometry → light → render → experiment → plot.
-const ORDER: [&str; 15] = [
+const ORDER: [&str; 16] = [
     "hash",
     "name",
     "memory",
     "io",
     "stream",
+    "work",
     "sampler",
     "discrepancy",
     "warp",

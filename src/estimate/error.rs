@@ -61,4 +61,8 @@ pub enum IntegrateError {
     /// A run to a tolerance cannot start.
     #[error("{0}")]
     Stopping(#[from] StoppingError),
+    /// The executor could not hand back the blocks: a shard's share done, records missing or of
+    /// another run, a failing rank.
+    #[error(transparent)]
+    Work(#[from] crate::work::WorkError),
 }

@@ -11,6 +11,7 @@ use super::integrator::NonFinitePolicy;
 use super::mean_var::MeanVar;
 use super::point_estimator::{BadSample, PointEstimator};
 use crate::sampler::Sampler;
+use crate::work::Executor;
 use rayon::prelude::*;
 
 /// Points per parallel task: small enough that a range of `10⁵` points keeps two threads busy,
@@ -19,7 +20,7 @@ pub(crate) const CHUNK: u64 = 1024;
 
 /// What a range of one replicate's points added up to: per-output accumulators and the count of
 /// non-finite values left out.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Accumulated {
     pub acc: Vec<MeanVar>,
     pub nonfinite: u64,
@@ -77,29 +78,107 @@ impl Buffers {
     }
 }
 
-/// Points `start..end` of every sampler in `samplers` (one per replicate), in parallel over
-/// replicates and chunks: each replicate's accumulators.
+/// Points `start..end` of every sampler in `samplers` (one per replicate): each replicate's
+/// accumulators, for each of `ranges`, the blocks computed by `exec`.
 ///
-/// The chunks of a replicate are reduced by the same tree as [`MeanVar::merge_pairwise`] (the
-/// left half holds `⌈c/2⌉` chunks), evaluated as it is walked: the memory is the depth of the
-/// tree, not the number of chunks, so a range of any length runs in constant memory per
-/// replicate and gives the same bits as merging a table of every chunk.
+/// The chunks of a replicate's range are reduced by the same tree as
+/// [`MeanVar::merge_pairwise`] (the left half holds `⌈c/2⌉` chunks), evaluated as it is
+/// walked: the memory is the depth of the tree, not the number of chunks, so a range of any
+/// length runs in constant memory per replicate and gives the same bits as merging a table of
+/// every chunk. The **blocks** of the work are the tree's nodes at a depth that depends on the
+/// number of trees and chunks alone ([`Plan`]): `exec` computes them wherever it computes, and
+/// the top of each tree is merged here, in block order, so the bits are the same for any
+/// threads, shards or ranks.
 ///
 /// # Errors
-/// The first failing point's [`IntegrateError`], in (replicate, chunk) order.
+/// The first failing point's [`IntegrateError`], in (range, replicate, chunk) order; the
+/// executor's errors.
 pub(crate) fn evaluate_replicates(
     est: &(impl PointEstimator + ?Sized),
     samplers: &[impl Sampler],
-    start: u64,
-    end: u64,
+    ranges: &[(u64, u64)],
     policy: NonFinitePolicy,
-) -> Result<Vec<Accumulated>, IntegrateError> {
-    let chunks = chunk_count(start, end);
-    let parts: Vec<Result<Accumulated, IntegrateError>> = samplers
-        .par_iter()
-        .map(|sampler| reduce_chunks(est, sampler, (start, end), (0, chunks), policy))
-        .collect();
-    parts.into_iter().collect()
+    exec: &impl Executor,
+) -> Result<Vec<Vec<Accumulated>>, IntegrateError> {
+    let plan = Plan::new(ranges, samplers.len());
+    let blocks: Vec<Accumulated> = exec.blocks(plan.blocks.len(), &|b| {
+        let Block { tree, c0, c1 } = plan.blocks[b];
+        let (range, replicate) = (tree / samplers.len(), tree % samplers.len());
+        reduce_chunks(est, &samplers[replicate], ranges[range], (c0, c1), policy)
+    })?;
+    let mut blocks = blocks.into_iter();
+    Ok(ranges
+        .iter()
+        .map(|&(start, end)| {
+            (0..samplers.len())
+                .map(|_| plan.reduce(0, chunk_count(start, end), plan.depth, &mut blocks))
+                .collect()
+        })
+        .collect())
+}
+
+/// A block of the work: chunks `c0..c1` of one tree (a replicate's range).
+#[derive(Clone, Copy, Debug)]
+struct Block {
+    tree: usize,
+    c0: u64,
+    c1: u64,
+}
+
+/// How the work of some ranges of some replicates is cut into blocks: every tree (range ×
+/// replicate, range-major) is cut at the same depth, chosen so that the run has about
+/// [`TARGET_BLOCKS`] blocks (at least one per tree, nodes of at least one chunk).
+struct Plan {
+    depth: u32,
+    blocks: Vec<Block>,
+}
+
+/// About how many blocks a run is cut into: enough for a thousand shards or ranks, few enough
+/// that the blocks' results are a small message.
+const TARGET_BLOCKS: usize = 1024;
+
+impl Plan {
+    fn new(ranges: &[(u64, u64)], replicates: usize) -> Self {
+        let trees = ranges.len() * replicates;
+        let per_tree = TARGET_BLOCKS.div_ceil(trees.max(1));
+        let depth = per_tree.next_power_of_two().trailing_zeros();
+        let mut blocks = Vec::new();
+        for (range, &(start, end)) in ranges.iter().enumerate() {
+            for replicate in 0..replicates {
+                let tree = range * replicates + replicate;
+                Self::cut(tree, 0, chunk_count(start, end), depth, &mut blocks);
+            }
+        }
+        Plan { depth, blocks }
+    }
+
+    /// The nodes of the tree of chunks `c0..c1` at depth `depth`, or its leaves above it.
+    fn cut(tree: usize, c0: u64, c1: u64, depth: u32, out: &mut Vec<Block>) {
+        if depth == 0 || c1 - c0 <= 1 {
+            out.push(Block { tree, c0, c1 });
+        } else {
+            let mid = c0 + (c1 - c0).div_ceil(2);
+            Self::cut(tree, c0, mid, depth - 1, out);
+            Self::cut(tree, mid, c1, depth - 1, out);
+        }
+    }
+
+    /// The top of the tree of chunks `c0..c1` merged from its blocks, taken in order.
+    fn reduce(
+        &self,
+        c0: u64,
+        c1: u64,
+        depth: u32,
+        blocks: &mut impl Iterator<Item = Accumulated>,
+    ) -> Accumulated {
+        if depth == 0 || c1 - c0 <= 1 {
+            return blocks.next().expect("one block per node");
+        }
+        let mid = c0 + (c1 - c0).div_ceil(2);
+        let mut left = self.reduce(c0, mid, depth - 1, blocks);
+        left.merge(&self.reduce(mid, c1, depth - 1, blocks));
+        left
+    }
 }
 
 /// Chunks below this many are reduced on one thread, with one set of buffers.

@@ -25,6 +25,7 @@ use super::point_estimator::{ImportanceSampled, PointEstimator};
 use super::proposal::Proposal;
 use crate::sampler::{AnySampler, Design, ErrorRate, Growth, Randomization, SamplerError};
 use crate::stream::StreamKey;
+use crate::work::{Executor, Local};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -307,6 +308,20 @@ impl Integrator {
         &self,
         est: &(impl PointEstimator + ?Sized),
     ) -> Result<Vec<Integral>, IntegrateError> {
+        self.run_with(est, &Local)
+    }
+
+    /// [`run`](Self::run) with the blocks of the work computed by `exec`: on this process's
+    /// threads ([`Local`]), as a shard, replayed from records, or over MPI — the same bits
+    /// every way (see [`work`](crate::work)).
+    ///
+    /// # Errors
+    /// As for [`run`](Self::run); the executor's ([`IntegrateError::Work`]).
+    pub fn run_with(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+        exec: &impl Executor,
+    ) -> Result<Vec<Integral>, IntegrateError> {
         let replicates = self.checked_replicates()?;
         if self.options.nonfinite == NonFinitePolicy::Zero {
             return Err(IntegrateError::UnsupportedPolicy);
@@ -327,16 +342,19 @@ impl Integrator {
             && info.growth == Growth::Extensible
             && matches!(info.best_rate, ErrorRate::Rmse(_));
         let quarter = (n / 4) / CHUNK * CHUNK;
+        let policy = self.options.nonfinite;
         if checked && quarter >= CHUNK {
-            let prefix = evaluate_replicates(est, &samplers, 0, quarter, self.options.nonfinite)?;
-            let rest = evaluate_replicates(est, &samplers, quarter, n, self.options.nonfinite)?;
+            let ranges = [(0, quarter), (quarter, n)];
+            let [prefix, rest] =
+                <[_; 2]>::try_from(evaluate_replicates(est, &samplers, &ranges, policy, exec)?)
+                    .expect("two ranges");
             let mut all = prefix.clone();
             for (a, b) in all.iter_mut().zip(&rest) {
                 a.merge(b);
             }
             return self.integrals(&all, n, (dim, k), Some((&prefix, quarter)));
         }
-        let per_replicate = evaluate_replicates(est, &samplers, 0, n, self.options.nonfinite)?;
+        let per_replicate = evaluate_replicates(est, &samplers, &[(0, n)], policy, exec)?.remove(0);
         self.integrals(&per_replicate, n, (dim, k), None)
     }
 

@@ -26,7 +26,7 @@ pub(super) const PILOT: u64 = 1024;
 const INFLATE: f64 = 1.2;
 
 pub(super) fn run(
-    cx: &Context<'_>,
+    cx: &Context<'_, impl crate::work::Executor>,
     est: &(impl PointEstimator + ?Sized),
 ) -> Result<StoppedIntegral, IntegrateError> {
     let k = est.outputs();

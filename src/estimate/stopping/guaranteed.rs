@@ -113,7 +113,7 @@ impl Bounds {
 }
 
 pub(super) fn run(
-    cx: &Context<'_>,
+    cx: &Context<'_, impl crate::work::Executor>,
     est: &(impl PointEstimator + ?Sized),
 ) -> Result<StoppedIntegral, IntegrateError> {
     let k = est.outputs();

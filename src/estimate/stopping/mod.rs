@@ -16,6 +16,7 @@ use super::proposal::Proposal;
 use super::warning::Warning;
 use crate::name::UnknownName;
 use crate::sampler::{AnySampler, Design};
+use crate::work::{Executor, Local};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -461,6 +462,19 @@ impl ToleranceRun {
         &self,
         est: &(impl PointEstimator + ?Sized),
     ) -> Result<StoppedIntegral, IntegrateError> {
+        self.run_with(est, &Local)
+    }
+
+    /// [`run`](Self::run) with each step's blocks computed by `exec` (shards, MPI ranks); the
+    /// decision to stop is taken on each step's merged results, the same on every process.
+    ///
+    /// # Errors
+    /// As for [`run`](Self::run); the executor's ([`IntegrateError::Work`]).
+    pub fn run_with(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+        exec: &impl Executor,
+    ) -> Result<StoppedIntegral, IntegrateError> {
         let criterion = self.check(est.dim(), est.outputs())?;
         let budget = self.budget(criterion, est.outputs());
         // No step asks the design for more points per set than it can build.
@@ -475,6 +489,7 @@ impl ToleranceRun {
             tolerance: self.tolerance,
             max_samples,
             alpha: self.alpha(),
+            exec,
         };
         let mut r = match criterion {
             Criterion::Clt => clt::run(&context, est)?,
@@ -510,14 +525,15 @@ impl ToleranceRun {
 }
 
 /// What every criterion reads, and the steps they share.
-struct Context<'a> {
+struct Context<'a, X> {
     integrator: &'a Integrator,
     tolerance: Tolerance,
     max_samples: u64,
     alpha: f64,
+    exec: &'a X,
 }
 
-impl Context<'_> {
+impl<X: Executor> Context<'_, X> {
     /// The samplers of `replicates` replicates of `n` points each.
     fn samplers(
         &self,
@@ -539,13 +555,14 @@ impl Context<'_> {
         start: u64,
         end: u64,
     ) -> Result<Vec<Accumulated>, IntegrateError> {
-        evaluate_replicates(
+        Ok(evaluate_replicates(
             est,
             samplers,
-            start,
-            end,
+            &[(start, end)],
             self.integrator.options().nonfinite,
-        )
+            self.exec,
+        )?
+        .remove(0))
     }
 
     /// Each integral's interval at the run's confidence, judged against the tolerance.

@@ -191,7 +191,7 @@ impl Walsh {
 }
 
 pub(super) fn run(
-    cx: &Context<'_>,
+    cx: &Context<'_, impl crate::work::Executor>,
     est: &(impl PointEstimator + ?Sized),
 ) -> Result<StoppedIntegral, IntegrateError> {
     let k = est.outputs();

@@ -19,7 +19,7 @@ use crate::sampler::Growth;
 pub(super) const FIRST: u64 = 256;
 
 pub(super) fn run(
-    cx: &Context<'_>,
+    cx: &Context<'_, impl crate::work::Executor>,
     est: &(impl PointEstimator + ?Sized),
 ) -> Result<StoppedIntegral, IntegrateError> {
     let design = cx.integrator.design().clone();

@@ -39,15 +39,18 @@ fn main() -> ExitCode {
         mcint::io::remove_partial_files();
         std::process::exit(130);
     });
-    let (args, given) = match cli::parse() {
+    let (args, invocation) = match cli::parse() {
         Ok(parsed) => parsed,
         Err(e) => return cli::report_parse_error(e),
     };
-    match cli::run(args, &given) {
+    match cli::run(args, &invocation) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
+            // Under MPI every rank fails alike; rank 0 alone says so.
+            if cli::is_root() {
+                eprintln!("error: {e}");
+            }
+            ExitCode::from(cli::exit_status(e.as_ref()))
         }
     }
 }

@@ -1,16 +1,16 @@
 //! `mcint integrate`: a test function over the unit cube.
 
-use super::CliResult;
 use super::adaptive::{AdaptiveArgs, Run};
 use super::args::{EstimateArgs, FunctionArgs};
+use super::distribute::DistributeArgs;
 use super::lattice::PeriodizeArg;
 use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
+use super::{CliResult, Invocation};
 use mcint::estimate::Configure;
 use mcint::estimate::{BoxDomain, FnIntegrand, ImportanceSampled, NonFinitePolicy};
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
-use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
@@ -27,24 +27,30 @@ pub struct Args {
     /// average, VEGAS and MISER count them as 0 (default: error).
     #[arg(long)]
     count_nonfinite: bool,
-    /// Write the accumulated state here, for `mcint merge`.
-    #[arg(long, value_name = "FILE")]
-    state_out: Option<PathBuf>,
     #[command(flatten)]
     tolerance: ToleranceArgs,
     #[command(flatten)]
     adaptive: AdaptiveArgs,
     #[command(flatten)]
     periodize: PeriodizeArg,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
-pub fn run(args: Args, given: &[String]) -> CliResult {
+pub fn run(mut args: Args, inv: &Invocation) -> CliResult {
+    let given = &inv.given[..];
     let start = Instant::now();
     let f = args.params.function(args.function)?;
-    if let Some(path) = &args.state_out {
-        super::output::check_distinct(&[("--state-out", path)])?;
-    }
     if let Some(method) = args.adaptive.method(given)? {
+        if args.distribute.distributed()
+            || args.distribute.state_out.is_some()
+            || super::ranks() > 1
+        {
+            return Err(format!(
+                "--method {method}: VEGAS and MISER run in one process for now, without --shard, --state-out, --checkpoint, --resume or MPI ranks; use --method plain or a tolerance to distribute"
+            )
+            .into());
+        }
         let run = Run {
             method,
             args: &args.adaptive,
@@ -66,17 +72,30 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         integrator = integrator.nonfinite(NonFinitePolicy::Drop);
     }
     let exact = f.exact();
-    let design = &args.estimate.design;
-    if let Some(run) = args.tolerance.run(
+    let tolerance = args.tolerance.run(
         integrator.clone(),
         f.dim(),
         given,
         args.function == Family::Discontinuous,
-    )? {
-        if args.state_out.is_some() {
-            return Err("--state-out: a run to a tolerance has no mergeable state (its steps depend on the data); leave --state-out out or give --samples".into());
-        }
-        let r = args.periodize.apply(&est, |e| run.run(e))?;
+    )?;
+    // A plain run's --state-out alone writes a state of independent parts (`mcint merge` by
+    // seeds); split or resumed runs write their blocks.
+    let parts_state = if tolerance.is_none() && !args.distribute.distributed() {
+        args.distribute.state_out.take()
+    } else {
+        None
+    };
+    if let Some(path) = &parts_state {
+        super::output::check_distinct(&[("--state-out", path)])?;
+    }
+    let exec = args.distribute.executor(inv)?;
+    let json = args.estimate.output.json;
+    let design = &args.estimate.design;
+    if let Some(run) = tolerance {
+        let r = args.periodize.apply(&est, |e| run.run_with(e, &exec));
+        let Some(r) = args.distribute.finish(&exec, r, json)? else {
+            return Ok(());
+        };
         let report = Report::new(
             &r.outputs[0].integral,
             design.sampler.name(),
@@ -92,11 +111,17 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         )
         .print(args.estimate.output.json)?);
     }
-    if args.state_out.is_some() && (design.lattice.given() || args.periodize.periodize.is_some()) {
+    if parts_state.is_some() && (design.lattice.given() || args.periodize.periodize.is_some()) {
         return Err("--state-out: a state file records the sampler and its scramble only, not --generating-vector, --lattice-order or --periodize; leave them out or leave --state-out out".into());
     }
-    let r = args.periodize.apply(&est, |e| integrator.run(e))?.remove(0);
-    if let Some(path) = &args.state_out {
+    let r = args
+        .periodize
+        .apply(&est, |e| integrator.run_with(e, &exec));
+    let Some(mut r) = args.distribute.finish(&exec, r, json)? else {
+        return Ok(());
+    };
+    let r = r.remove(0);
+    if let Some(path) = &parts_state {
         let problem = IntegralProblem {
             function: args.function.to_string(),
             dim: f.dim(),
@@ -116,5 +141,5 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         exact,
         super::seconds(start),
     );
-    Ok(report.print(args.estimate.output.json)?)
+    Ok(report.print(json)?)
 }

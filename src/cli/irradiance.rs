@@ -1,8 +1,9 @@
 //! `mcint irradiance`: E(p, n) = ∫ L cos θ dω for one light, by a chosen strategy.
 
-use super::CliResult;
 use super::args::EstimateArgs;
+use super::distribute::DistributeArgs;
 use super::report::Report;
+use super::{CliResult, Invocation};
 use glam::DVec3;
 use mcint::experiment::irradiance::IrradianceProblem;
 use mcint::light::{Light, LightError};
@@ -95,6 +96,8 @@ pub struct Args {
     problem: IrradianceArgs,
     #[command(flatten)]
     estimate: EstimateArgs<{ 1 << 16 }>,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
 impl IrradianceArgs {
@@ -161,12 +164,21 @@ impl IrradianceArgs {
     }
 }
 
-pub fn run(args: Args, given: &[String]) -> CliResult {
+pub fn run(args: Args, inv: &Invocation) -> CliResult {
     let start = Instant::now();
-    args.problem.refuse_other_lights(given)?;
+    args.problem.refuse_other_lights(&inv.given)?;
     let problem = args.problem.problem()?;
     let estimator = problem.estimator()?;
-    let r = args.estimate.integrator()?.run(&estimator)?.remove(0);
+    let integrator = args.estimate.integrator()?;
+    let exec = args.distribute.executor(inv)?;
+    let r = integrator.run_with(&estimator, &exec);
+    let Some(mut r) = args
+        .distribute
+        .finish(&exec, r, args.estimate.output.json)?
+    else {
+        return Ok(());
+    };
+    let r = r.remove(0);
     let design = &args.estimate.design;
     let report = Report::new(
         &r,

@@ -7,6 +7,7 @@ mod bench;
 mod converge;
 mod demo;
 mod discrepancy;
+mod distribute;
 mod figures;
 mod integrate;
 mod irradiance;
@@ -74,9 +75,15 @@ enum Command {
 /// The most worker threads accepted, per core: more only adds scheduling overhead.
 const THREADS_PER_CORE: usize = 8;
 
-/// Parses the command line: the arguments, and the ids of the subcommand's options that were
-/// given on it (not defaulted), so that options which do not apply can be refused.
-pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
+/// Parses the command line: the arguments and what else the commands need to know of it.
+pub fn parse() -> Result<(Cli, Invocation), clap::Error> {
+    parse_from(std::env::args_os())
+}
+
+/// [`parse`] of the given arguments (the first is the program's name).
+pub fn parse_from(
+    args: impl IntoIterator<Item = impl Into<std::ffi::OsString> + Clone>,
+) -> Result<(Cli, Invocation), clap::Error> {
     use clap::{CommandFactory, FromArgMatches};
     // A negative number is read as the value of the option before it (so `--samples -1` is
     // refused by `--samples`'s own parser, naming it), not as an unknown flag.
@@ -89,34 +96,168 @@ pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
             }
         })
     });
-    let matches = command.try_get_matches()?;
+    let matches = command.clone().try_get_matches_from(args)?;
     let cli = Cli::from_arg_matches(&matches)?;
-    let given = matches
-        .subcommand()
-        .map(|(_, sub)| {
-            sub.ids()
-                .filter(|id| {
-                    sub.value_source(id.as_str()) == Some(clap::parser::ValueSource::CommandLine)
-                })
-                .map(|id| id.as_str().to_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    Ok((cli, given))
+    let invocation = match matches.subcommand() {
+        Some((name, sub)) => Invocation::new(
+            name,
+            sub,
+            command.find_subcommand(name).expect("a parsed subcommand"),
+        ),
+        None => Invocation::default(),
+    };
+    Ok((cli, invocation))
 }
 
-/// Runs the parsed command line; `given` as [`parse`] returns it.
-pub fn run(cli: Cli, given: &[String]) -> CliResult {
+/// What a command needs to know of its command line beyond its parsed arguments.
+#[derive(Debug, Default)]
+pub struct Invocation {
+    /// The ids of the options given on it (not defaulted), so that options which do not apply
+    /// can be refused.
+    pub given: Vec<String>,
+    /// Every argument that decides the run's work, defaults included (not threads, output
+    /// paths, shards or checkpoints): what records are checked against.
+    pub run: mcint::work::RunId,
+    /// The subcommand and the options given, as `--long=value`, without the distribution and
+    /// `--json` options: how `mcint merge` finishes a sharded run.
+    pub argv: Vec<String>,
+}
+
+impl Invocation {
+    /// Options of distribution and output format, which are not part of a run's identity nor
+    /// of the arguments a merge repeats.
+    const CONTROL: [&str; 7] = [
+        "shard",
+        "state_out",
+        "checkpoint",
+        "resume",
+        "checkpoint_every",
+        "json",
+        "quiet",
+    ];
+    /// Output paths: repeated by a merge (which may replace them), not part of the identity.
+    const OUTPUTS: [&str; 4] = ["out", "csv", "std_error", "spp_map"];
+
+    fn new(name: &str, sub: &clap::ArgMatches, command: &clap::Command) -> Self {
+        use clap::parser::ValueSource;
+        let mut inv = Invocation {
+            run: mcint::work::RunId::new()
+                .with("command", name)
+                .with("version", env!("CARGO_PKG_VERSION")),
+            argv: vec![name.to_owned()],
+            ..Invocation::default()
+        };
+        for arg in command.get_arguments() {
+            let id = arg.get_id().as_str();
+            let Some(source) = sub.value_source(id) else {
+                continue;
+            };
+            if source == ValueSource::CommandLine {
+                inv.given.push(id.to_owned());
+            }
+            if Self::CONTROL.contains(&id) || id == "threads" {
+                continue;
+            }
+            let values: Vec<String> = sub
+                .get_raw(id)
+                .into_iter()
+                .flatten()
+                .map(|v| v.to_string_lossy().into_owned())
+                .collect();
+            if !Self::OUTPUTS.contains(&id) {
+                inv.run = std::mem::take(&mut inv.run).with(id, values.join(","));
+            }
+            if source == ValueSource::CommandLine
+                && let Some(long) = arg.get_long()
+            {
+                if arg.get_action().takes_values() {
+                    inv.argv
+                        .extend(values.iter().map(|v| format!("--{long}={v}")));
+                } else if values.iter().any(|v| v == "true") {
+                    inv.argv.push(format!("--{long}"));
+                }
+            }
+        }
+        inv
+    }
+}
+
+/// The exit status of a failed command: 3 for a merge of shards that lack blocks (the run is
+/// not done), 2 for any error.
+pub fn exit_status(e: &(dyn Error + 'static)) -> u8 {
+    if e.is::<merge::Unfinished>() { 3 } else { 2 }
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli, inv: &Invocation) -> CliResult {
+    #[cfg(feature = "mpi")]
+    let _universe = start_mpi()?;
     start_threads(cli.threads)?;
-    let quiet = cli.quiet;
-    match cli.command {
+    dispatch(cli.command, inv, cli.quiet || !is_root())
+}
+
+/// Whether this process prints: not an MPI rank other than 0.
+pub fn is_root() -> bool {
+    ROOT.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The number of MPI ranks running this command (1 without MPI).
+pub fn ranks() -> usize {
+    RANKS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// [`is_root`], set once MPI is initialized.
+static ROOT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+/// [`ranks`], set once MPI is initialized.
+static RANKS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(1);
+
+/// Environment variables an MPI launcher sets in the processes it starts (Open MPI, MPICH and
+/// Intel MPI through PMI, PMIx).
+#[cfg(feature = "mpi")]
+const MPI_LAUNCHED: [&str; 4] = [
+    "OMPI_COMM_WORLD_SIZE",
+    "PMI_SIZE",
+    "PMIX_RANK",
+    "MPI_LOCALNRANKS",
+];
+
+/// Initializes MPI when an MPI launcher started this process: the universe lives as long as
+/// the command (dropping it finalizes MPI).
+#[cfg(feature = "mpi")]
+fn start_mpi() -> Result<Option<mpi::environment::Universe>, String> {
+    if !MPI_LAUNCHED.iter().any(|v| std::env::var_os(v).is_some()) {
+        return Ok(None);
+    }
+    // Only the main thread calls MPI; worker threads compute blocks.
+    match mpi::initialize_with_threading(mpi::Threading::Funneled) {
+        Some((universe, _)) => {
+            use mpi::traits::Communicator;
+            let world = universe.world();
+            ROOT.store(world.rank() == 0, std::sync::atomic::Ordering::Relaxed);
+            RANKS.store(world.size() as usize, std::sync::atomic::Ordering::Relaxed);
+            Ok(Some(universe))
+        }
+        None => Err("MPI could not be initialized (was it initialized twice?)".to_owned()),
+    }
+}
+
+/// `MPI_COMM_WORLD`, when MPI is initialized.
+#[cfg(feature = "mpi")]
+pub fn mpi_world() -> Option<mpi::topology::SimpleCommunicator> {
+    mpi::environment::is_initialized().then(mpi::topology::SimpleCommunicator::world)
+}
+
+/// Runs a command, the worker threads started.
+fn dispatch(command: Command, inv: &Invocation, quiet: bool) -> CliResult {
+    let given = &inv.given[..];
+    match command {
         Command::Points(a) => points::run(a),
         Command::Discrepancy(a) => discrepancy::run(a),
-        Command::Pi(a) => pi::run(a, given),
-        Command::Integrate(a) => integrate::run(a, given),
-        Command::Merge(a) => merge::run(a),
+        Command::Pi(a) => pi::run(a, inv),
+        Command::Integrate(a) => integrate::run(a, inv),
+        Command::Merge(a) => merge::run(a, quiet),
         Command::LatticeVector(a) => lattice::run_vector(a),
-        Command::Irradiance(a) => irradiance::run(a, given),
+        Command::Irradiance(a) => irradiance::run(a, inv),
         Command::Converge(a) => converge::run(a, given, quiet),
         Command::Variance(a) => variance::run(a, given),
         Command::Render(a) => render::run(a, quiet),

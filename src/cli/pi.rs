@@ -1,10 +1,11 @@
 //! `mcint pi`.
 
-use super::CliResult;
 use super::args::EstimateArgs;
+use super::distribute::DistributeArgs;
 use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
-use mcint::experiment::pi::{PiIndicator, integrate_pi};
+use super::{CliResult, Invocation};
+use mcint::experiment::pi::{PiIndicator, integrate_pi, integrate_pi_with};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -14,6 +15,8 @@ pub struct Args {
     estimate: EstimateArgs<{ 1 << 20 }>,
     #[command(flatten)]
     tolerance: ToleranceArgs,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
 /// Estimates π with the design of `args`.
@@ -29,14 +32,18 @@ pub fn report<const N: u64>(args: &EstimateArgs<N>) -> Result<Report, Box<dyn st
     ))
 }
 
-pub fn run(args: Args, given: &[String]) -> CliResult {
+pub fn run(args: Args, inv: &Invocation) -> CliResult {
     let start = Instant::now();
     let json = args.estimate.output.json;
-    if let Some(run) = args
+    let tolerance = args
         .tolerance
-        .run(args.estimate.integrator()?, 2, given, true)?
-    {
-        let r = run.run(&PiIndicator)?;
+        .run(args.estimate.integrator()?, 2, &inv.given, true)?;
+    let exec = args.distribute.executor(inv)?;
+    if let Some(run) = tolerance {
+        let r = run.run_with(&PiIndicator, &exec);
+        let Some(r) = args.distribute.finish(&exec, r, json)? else {
+            return Ok(());
+        };
         let report = Report::new(
             &r.outputs[0].integral,
             args.estimate.design.sampler.name(),
@@ -46,5 +53,17 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         );
         return Ok(StoppedReport::new(&r, &args.tolerance, true, report).print(json)?);
     }
-    Ok(report(&args.estimate)?.print(json)?)
+    let r = integrate_pi_with(&args.estimate.integrator()?, &exec);
+    let Some(r) = args.distribute.finish(&exec, r, json)? else {
+        return Ok(());
+    };
+    let design = &args.estimate.design;
+    let report = Report::new(
+        &r,
+        design.sampler.name(),
+        design.seed,
+        Some(PI),
+        super::seconds(start),
+    );
+    Ok(report.print(json)?)
 }

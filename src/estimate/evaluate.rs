@@ -255,51 +255,83 @@ pub(crate) fn evaluate_natural(
     sampler: &impl Sampler,
     start: u64,
     out: &mut [f64],
+    exec: &impl Executor,
 ) -> Result<(), IntegrateError> {
-    let (dim, k) = (est.dim(), est.outputs());
+    let k = est.outputs();
     let len = out.len() / k;
     debug_assert!(len.is_power_of_two() && (start == 0 || start as usize >= len));
     let block = (CHUNK as usize).min(len);
+    if exec.local_only() {
+        // Every block here: written in place.
+        let results: Vec<Result<(), IntegrateError>> = out
+            .par_chunks_mut(block * k)
+            .enumerate()
+            .map_init(
+                || Buffers::new(est),
+                |b, (rel, values)| natural_block(est, sampler, start, rel, values, b),
+            )
+            .collect();
+        return results.into_iter().collect();
+    }
+    let blocks: Vec<Vec<f64>> = exec.blocks(len / block, &|rel| {
+        let mut values = vec![0.0; block * k];
+        natural_block(
+            est,
+            sampler,
+            start,
+            rel,
+            &mut values,
+            &mut Buffers::new(est),
+        )?;
+        Ok::<_, IntegrateError>(values)
+    })?;
+    for (dst, src) in out.chunks_exact_mut(block * k).zip(&blocks) {
+        dst.copy_from_slice(src);
+    }
+    Ok(())
+}
+
+/// Block `rel` of [`evaluate_natural`]'s layout into `values` (`B·k` of them).
+fn natural_block(
+    est: &(impl PointEstimator + ?Sized),
+    sampler: &impl Sampler,
+    start: u64,
+    rel: usize,
+    values: &mut [f64],
+    b: &mut Buffers,
+) -> Result<(), IntegrateError> {
+    let (dim, k) = (est.dim(), est.outputs());
+    let block = values.len() / k;
     let bits = block.trailing_zeros();
-    let results: Vec<Result<(), IntegrateError>> = out
-        .par_chunks_mut(block * k)
-        .enumerate()
-        .map_init(
-            || Buffers::new(est),
-            |b, (rel, values)| {
-                let chunk = inverse_gray((start >> bits) + rel as u64);
-                let first = chunk << bits;
-                // Bit `bits − 1` of the Gray code mixes in the chunk's lowest bit.
-                let flip = ((chunk & 1) as usize) << (bits.max(1) - 1) & (block - 1);
-                let mut t = 0;
-                while t < block {
-                    let m = BLOCK.min(block - t);
-                    let pts = &mut b.points[..m * dim];
-                    sampler.fill(first + t as u64, pts);
-                    let vals = &mut b.values[..m * k];
-                    eval_block_under(
-                        est,
-                        pts,
-                        &mut b.scratch,
-                        vals,
-                        NonFinitePolicy::Error,
-                        &mut 0,
-                    )
-                    .map_err(failed)?;
-                    for (p, row) in vals.chunks_exact(k).enumerate() {
-                        let local = t + p;
-                        let place = (local ^ (local >> 1)) ^ flip;
-                        for (j, &v) in row.iter().enumerate() {
-                            values[j * block + place] = v;
-                        }
-                    }
-                    t += m;
-                }
-                Ok(())
-            },
+    let chunk = inverse_gray((start >> bits) + rel as u64);
+    let first = chunk << bits;
+    // Bit `bits − 1` of the Gray code mixes in the chunk's lowest bit.
+    let flip = ((chunk & 1) as usize) << (bits.max(1) - 1) & (block - 1);
+    let mut t = 0;
+    while t < block {
+        let m = BLOCK.min(block - t);
+        let pts = &mut b.points[..m * dim];
+        sampler.fill(first + t as u64, pts);
+        let vals = &mut b.values[..m * k];
+        eval_block_under(
+            est,
+            pts,
+            &mut b.scratch,
+            vals,
+            NonFinitePolicy::Error,
+            &mut 0,
         )
-        .collect();
-    results.into_iter().collect()
+        .map_err(failed)?;
+        for (p, row) in vals.chunks_exact(k).enumerate() {
+            let local = t + p;
+            let place = (local ^ (local >> 1)) ^ flip;
+            for (j, &v) in row.iter().enumerate() {
+                values[j * block + place] = v;
+            }
+        }
+        t += m;
+    }
+    Ok(())
 }
 
 /// The index whose Gray code is `g`: the prefix XOR `g ⊕ g>>1 ⊕ g>>2 ⊕ …`.

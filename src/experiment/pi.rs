@@ -12,7 +12,11 @@
 
 use crate::estimate::{Estimate, Integral, IntegrateError, Integrator, MeanVar, Unit};
 use crate::sampler::Sampler;
+use crate::work::{Executor, Local};
 use rayon::prelude::*;
+
+/// About how many blocks a π run is cut into (see [`integrate_pi_with`]).
+const TARGET_BLOCKS: usize = 1024;
 
 /// Points per parallel task: fixed, so that the work split — and every partial result — is the
 /// same for any number of threads.
@@ -26,9 +30,14 @@ const BLOCK: usize = 256;
 /// # Panics
 /// If `sampler.dim() != 2`.
 pub fn count_inside(sampler: &(impl Sampler + ?Sized)) -> u64 {
+    count_chunks(sampler, 0, sampler.num_points().div_ceil(CHUNK))
+}
+
+/// [`count_inside`] of the points of chunks `c0..c1` alone.
+fn count_chunks(sampler: &(impl Sampler + ?Sized), c0: u64, c1: u64) -> u64 {
     assert_eq!(sampler.dim(), 2, "the π estimate needs a 2-D sampler");
     let n = sampler.num_points();
-    (0..n.div_ceil(CHUNK))
+    (c0..c1)
         .into_par_iter()
         .map(|c| {
             let (start, end) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
@@ -98,15 +107,41 @@ pub fn estimate_pi(sampler: &(impl Sampler + ?Sized)) -> Estimate {
 /// assert!(lo < std::f64::consts::PI && std::f64::consts::PI < hi);
 /// ```
 pub fn integrate_pi(integrator: &Integrator) -> Result<Integral, IntegrateError> {
+    integrate_pi_with(integrator, &Local)
+}
+
+/// [`integrate_pi`] with its blocks (contiguous runs of chunks of one replicate, about
+/// [`TARGET_BLOCKS`] in all) computed by `exec`: shards, replays, MPI ranks. The counts are
+/// integers, so the result is the same however the blocks are cut; they are cut by the problem
+/// size alone all the same, so that records of one run fit together.
+///
+/// # Errors
+/// As for [`integrate_pi`]; the executor's ([`IntegrateError::Work`]).
+pub fn integrate_pi_with(
+    integrator: &Integrator,
+    exec: &impl Executor,
+) -> Result<Integral, IntegrateError> {
     let replicates = integrator.resolved_replicates()?;
     let n = integrator.samples();
     let unit = integrator.unit(replicates);
     if unit == Unit::Samples && n < 2 {
         return Err(IntegrateError::TooFewSamples);
     }
-    let counts = (0..replicates)
-        .map(|r| Ok(count_inside(&integrator.build_sampler(2, r)?)))
-        .collect::<Result<Vec<u64>, IntegrateError>>()?;
+    let samplers = integrator.build_samplers(2, replicates)?;
+    let chunks = n.div_ceil(CHUNK);
+    let per_replicate = (TARGET_BLOCKS as u64)
+        .div_ceil(u64::from(replicates))
+        .min(chunks)
+        .max(1);
+    let blocks = exec.blocks(samplers.len() * per_replicate as usize, &|b| {
+        let (r, piece) = (b / per_replicate as usize, b as u64 % per_replicate);
+        let at = |p: u64| (u128::from(p) * u128::from(chunks) / u128::from(per_replicate)) as u64;
+        Ok::<_, IntegrateError>(count_chunks(&samplers[r], at(piece), at(piece + 1)))
+    })?;
+    let counts: Vec<u64> = blocks
+        .chunks(per_replicate as usize)
+        .map(|c| c.iter().sum())
+        .collect();
     let units = match unit {
         Unit::Replicates => counts.iter().map(|&k| 4.0 * k as f64 / n as f64).collect(),
         _ => bernoulli_units(n, counts[0]),

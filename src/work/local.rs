@@ -18,4 +18,8 @@ impl Executor for Local {
         let results: Vec<Result<T, E>> = todo.par_iter().map(|&i| f(i)).collect();
         results.into_iter().collect()
     }
+
+    fn local_only(&self) -> bool {
+        true
+    }
 }

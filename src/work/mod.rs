@@ -86,6 +86,13 @@ pub trait Executor {
         self.compute(&todo, f)
     }
 
+    /// Whether every block is computed on this process and nothing is kept of it, so that a
+    /// run may write the blocks' results in place rather than have them handed back (the
+    /// same bits either way).
+    fn local_only(&self) -> bool {
+        false
+    }
+
     /// Whether this process prints and writes the run's results (rank 0 under MPI; always in
     /// one process).
     fn is_root(&self) -> bool {

@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-/// A folder of checkpoint records, written every `every` and at the end of every step.
+/// A folder of checkpoint records, written every `every` and when the run ends.
 ///
 /// Each process writes its own record there (`local.json`, `rank-3.json`, with
 /// `-shard-K-of-N` for a shard), holding every block it knows; resuming reads them all, so a
@@ -75,8 +75,8 @@ impl Checkpoint {
 ///   its shards with the merged records until a merge completes it;
 /// * [`replay_only`](Self::replay_only) computes nothing: a merge, which stops with
 ///   [`WorkError::Incomplete`] where blocks are missing;
-/// * with a [`Checkpoint`], the record is written every so often while blocks finish and at the
-///   end of every step.
+/// * with a [`Checkpoint`], the record is written every so often as blocks finish, when a
+///   shard's share is done, and at [`close`](Self::close).
 ///
 /// Without a shard, a checkpoint or [`recording`](Self::recording) it records nothing and
 /// costs nothing.
@@ -163,6 +163,15 @@ impl<X: Executor> Tracked<X> {
         self.book.lock().clone()
     }
 
+    /// Writes the checkpoint (if any) now: at the end of a run.
+    ///
+    /// # Errors
+    /// [`WorkError::Output`].
+    pub fn close(&self) -> Result<(), WorkError> {
+        let record = self.book.lock();
+        self.book.save(&record)
+    }
+
     /// The executor that computes.
     pub fn inner(&self) -> &X {
         &self.inner
@@ -195,6 +204,11 @@ impl Book {
         })?;
         let mut record = self.lock();
         record.steps[step].blocks.insert(index, value);
+        self.save_if_due(&record)
+    }
+
+    /// Writes the checkpoint if the last one is `every` old.
+    fn save_if_due(&self, record: &Record) -> Result<(), WorkError> {
         let due = self.checkpoint.as_ref().is_some_and(|c| {
             self.last_save
                 .lock()
@@ -202,10 +216,7 @@ impl Book {
                 .elapsed()
                 >= c.every
         });
-        if due {
-            self.save(&record)?;
-        }
-        Ok(())
+        if due { self.save(record) } else { Ok(()) }
     }
 }
 
@@ -297,8 +308,16 @@ impl<X: Executor> Executor for Tracked<X> {
                 }
             }
         }
-        book.save(&record)?;
+        book.save_if_due(&record)?;
         Ok(out)
+    }
+
+    fn local_only(&self) -> bool {
+        self.inner.local_only()
+            && self.compute
+            && self.shard.is_none()
+            && !self.book.recording
+            && self.book.lock().known() == 0
     }
 
     fn is_root(&self) -> bool {

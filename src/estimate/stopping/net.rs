@@ -205,10 +205,10 @@ pub(super) fn run(
     loop {
         let len = (end - start) as usize;
         if k == 1 && start > 0 {
-            evaluate_natural(est, &sampler, start, walsh[0].upper_half())?;
+            evaluate_natural(est, &sampler, start, walsh[0].upper_half(), cx.exec)?;
         } else {
             blocks.resize(len * k, 0.0);
-            evaluate_natural(est, &sampler, start, &mut blocks)?;
+            evaluate_natural(est, &sampler, start, &mut blocks, cx.exec)?;
         }
         for j in 0..k {
             let values = if k == 1 && start > 0 {

@@ -1,0 +1,224 @@
+//! `--shard`, `--state-out`, `--checkpoint`, `--resume`, `--checkpoint-every`, and MPI: where
+//! the blocks of a command's run are computed (see `mcint::work`).
+
+use super::Invocation;
+use mcint::work::{BlockResult, Checkpoint, Executor, Local, Record, Shard, Tracked, WorkError};
+use serde::Serialize;
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The most seconds between checkpoints: about 31 years.
+const MAX_CHECKPOINT_SECONDS: f64 = 1e9;
+
+/// Where a run's blocks are computed and what is kept of them.
+#[derive(Debug, clap::Args)]
+pub struct DistributeArgs {
+    /// Compute only shard K of N (1 ≤ K ≤ N) of the run's blocks and write them to --state-out;
+    /// `mcint merge` of the N states gives the unsharded run's result, bit for bit.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+    /// Write the run's state here: with --shard, the shard's blocks, for `mcint merge`.
+    #[arg(long, value_name = "FILE")]
+    pub state_out: Option<PathBuf>,
+    /// Write checkpoints of finished blocks into DIR, an existing empty folder, every
+    /// --checkpoint-every seconds and when the run ends.
+    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
+    checkpoint: Option<PathBuf>,
+    /// Resume the run checkpointed in DIR, an existing folder (the same arguments; threads,
+    /// shards and ranks may differ), skipping its finished blocks, and go on checkpointing
+    /// there; an empty folder starts the run.
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
+    /// Seconds between checkpoints.
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    checkpoint_every: f64,
+    /// Blocks to replay instead of computing (set by `mcint merge`).
+    #[arg(skip)]
+    pub replay: Option<Record>,
+}
+
+/// How blocks travel: this process's threads, or MPI ranks.
+#[derive(Debug)]
+pub enum Transport {
+    /// This process.
+    Local(Local),
+    /// The ranks of `MPI_COMM_WORLD`.
+    #[cfg(feature = "mpi")]
+    Mpi(mcint::work::mpi::Mpi),
+}
+
+impl Transport {
+    /// MPI's world when this process was started by an MPI launcher (and built with the `mpi`
+    /// feature), else this process alone.
+    fn current() -> Self {
+        #[cfg(feature = "mpi")]
+        if let Some(world) = super::mpi_world() {
+            return Transport::Mpi(mcint::work::mpi::Mpi::new(world));
+        }
+        Transport::Local(Local)
+    }
+}
+
+impl Executor for Transport {
+    fn compute<T, E, F>(&self, todo: &[usize], f: &F) -> Result<Vec<T>, E>
+    where
+        T: BlockResult,
+        E: From<WorkError> + Send + std::fmt::Display,
+        F: Fn(usize) -> Result<T, E> + Sync,
+    {
+        match self {
+            Transport::Local(l) => l.compute(todo, f),
+            #[cfg(feature = "mpi")]
+            Transport::Mpi(m) => m.compute(todo, f),
+        }
+    }
+
+    fn local_only(&self) -> bool {
+        match self {
+            Transport::Local(l) => l.local_only(),
+            #[cfg(feature = "mpi")]
+            Transport::Mpi(m) => m.local_only(),
+        }
+    }
+
+    fn is_root(&self) -> bool {
+        match self {
+            Transport::Local(l) => l.is_root(),
+            #[cfg(feature = "mpi")]
+            Transport::Mpi(m) => m.is_root(),
+        }
+    }
+
+    fn process_name(&self) -> String {
+        match self {
+            Transport::Local(l) => l.process_name(),
+            #[cfg(feature = "mpi")]
+            Transport::Mpi(m) => m.process_name(),
+        }
+    }
+}
+
+/// The executor every distributed command runs on.
+pub type Exec = Tracked<Transport>;
+
+/// What a shard reports instead of a result.
+#[derive(Debug, Serialize)]
+struct ShardDone {
+    shard: String,
+    step: usize,
+    blocks_known: usize,
+    state: Option<PathBuf>,
+}
+
+impl DistributeArgs {
+    /// Whether the run is split or resumed (so that a command which cannot be can refuse).
+    pub fn distributed(&self) -> bool {
+        self.shard.is_some() || self.checkpoint.is_some() || self.resume.is_some()
+    }
+
+    /// The executor these options ask for, every path checked before any computing.
+    pub fn executor(&self, inv: &Invocation) -> Result<Exec, Box<dyn Error>> {
+        let every = self.checkpoint_every;
+        if !(every > 0.0 && every <= MAX_CHECKPOINT_SECONDS) {
+            return Err(format!(
+                "--checkpoint-every must be a number of seconds in (0, 1e9], got {every}"
+            )
+            .into());
+        }
+        if let Some(path) = &self.state_out {
+            super::output::check_distinct(&[("--state-out", path)])?;
+        }
+        let mut exec = Tracked::new(Transport::current(), inv.run.clone(), inv.argv.clone());
+        if let Some(shard) = self.shard {
+            if self.state_out.is_none() && self.checkpoint.is_none() && self.resume.is_none() {
+                return Err(format!(
+                    "--shard {shard}: a shard's blocks must be kept for `mcint merge`; add --state-out FILE"
+                )
+                .into());
+            }
+            exec = exec.shard(shard);
+        }
+        if self.state_out.is_some() {
+            exec = exec.recording();
+        }
+        if let Some(record) = &self.replay {
+            exec = exec.replay_only();
+            exec.resume_from(record.clone(), Path::new("the merged parts"))?;
+        }
+        let checkpoint = |dir: &Path, flag: &str| {
+            Checkpoint::new(dir, Duration::from_secs_f64(every)).map_err(|e| format!("{flag}: {e}"))
+        };
+        if let Some(dir) = &self.resume {
+            // An empty folder starts the run: the first round of shards of a run of several
+            // steps, each resuming from the folder the others write to.
+            let records = Checkpoint::records_in(dir).map_err(|e| format!("--resume: {e}"))?;
+            for (path, record) in records {
+                exec.resume_from(record, &path)
+                    .map_err(|e| format!("--resume: {e}"))?;
+            }
+            exec = exec.checkpoint(checkpoint(dir, "--resume")?);
+        }
+        if let Some(dir) = &self.checkpoint {
+            let c = checkpoint(dir, "--checkpoint")?;
+            if !Checkpoint::records_in(dir)?.is_empty() {
+                return Err(
+                    format!("--checkpoint: {}", WorkError::Occupied { dir: dir.clone() }).into(),
+                );
+            }
+            exec = exec.checkpoint(c);
+        }
+        Ok(exec)
+    }
+
+    /// The run's result where this process prints it: `None` on MPI ranks other than 0, and
+    /// for a shard whose share is done (its state written and reported here).
+    pub fn finish<T>(
+        &self,
+        exec: &Exec,
+        result: Result<T, mcint::estimate::IntegrateError>,
+        json: bool,
+    ) -> Result<Option<T>, Box<dyn Error>> {
+        use mcint::estimate::IntegrateError;
+        let partial = match result {
+            Ok(t) => {
+                exec.close()?;
+                if exec.is_root()
+                    && let Some(path) = &self.state_out
+                {
+                    exec.record().write(path)?;
+                }
+                return Ok(exec.is_root().then_some(t));
+            }
+            Err(IntegrateError::Work(WorkError::Partial { step, shard })) => (step, shard),
+            Err(e) => return Err(e.into()),
+        };
+        if !exec.is_root() {
+            return Ok(None);
+        }
+        let record = exec.record();
+        if let Some(path) = &self.state_out {
+            record.write(path)?;
+        }
+        let done = ShardDone {
+            shard: partial.1.to_string(),
+            step: partial.0,
+            blocks_known: record.known(),
+            state: self.state_out.clone(),
+        };
+        if json {
+            println!("{}", serde_json::to_string(&done)?);
+        } else {
+            println!(
+                "shard {}: step {} done, {} blocks known{}; `mcint merge` the shards' states",
+                done.shard,
+                done.step,
+                done.blocks_known,
+                self.state_out
+                    .as_ref()
+                    .map_or(String::new(), |p| format!(", written to {}", p.display()))
+            );
+        }
+        Ok(None)
+    }
+}

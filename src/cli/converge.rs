@@ -1,13 +1,15 @@
 //! `mcint converge`: RMSE against N per sampler, fitted slopes, and a log-log plot.
 
-use super::CliResult;
 use super::args::{JsonArg, MethodsArg};
+use super::distribute::DistributeArgs;
 use super::problem::ProblemArgs;
+use super::{CliResult, Invocation};
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
 use mcint::experiment::problem::{Problem, ProblemError, ProblemKind};
 use mcint::plot::PlotError;
 use mcint::sampler::SamplerKind;
+use mcint::work::Executor;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -45,6 +47,8 @@ pub struct Args {
     methods: MethodsArg,
     #[command(flatten)]
     output: JsonArg,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
 /// What `--json` prints.
@@ -74,13 +78,15 @@ pub fn study(
     study: &ConvergenceStudy,
     csv: Option<&Path>,
     quiet: bool,
+    exec: &impl Executor,
 ) -> Result<Vec<SamplerCurve>, Box<dyn std::error::Error>> {
     let bar = super::progress::bar(study.tasks(problem.estimator.dim()), "designs", quiet);
-    let curves = study.run(
+    let curves = study.run_with(
         problem.estimator.as_ref(),
         problem.exact,
         problem.smooth,
         || bar.inc(1),
+        exec,
     )?;
     bar.finish_and_clear();
     let rmse = || curves.iter().flat_map(|c| &c.rows).map(|r| r.rmse);
@@ -167,7 +173,8 @@ fn print_table(curves: &[SamplerCurve]) {
     }
 }
 
-pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
+pub fn run(args: Args, inv: &Invocation, quiet: bool) -> CliResult {
+    let given = &inv.given[..];
     let study_design = ConvergenceStudy::new(
         args.samplers.iter().map(|k| k.design()).collect(),
         args.min_samples,
@@ -195,7 +202,8 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         };
         format!("{flag}: {e}")
     })?;
-    let curves = study(&problem, &study_design, args.csv.as_deref(), quiet).map_err(|e| {
+    let exec = args.distribute.executor(inv)?;
+    let curves = study(&problem, &study_design, args.csv.as_deref(), quiet, &exec).map_err(|e| {
         match e.downcast_ref::<ConvergenceError>() {
             Some(
                 ConvergenceError::TooFewSizes { .. }
@@ -204,7 +212,10 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
             ) => format!("--min-samples/--max-samples: {e}").into(),
             _ => e,
         }
-    })?;
+    });
+    let Some(curves) = args.distribute.finish(&exec, curves, args.output.json)? else {
+        return Ok(());
+    };
     // The results are out (CSV written, table or JSON printed) before the plot is tried.
     let skipped = unplottable(&curves, &args.out);
     let mut notes = warnings(&curves);

@@ -18,6 +18,7 @@ use mcint::light::Light;
 use mcint::plot::{MapPanel, Panel, image_grid, map_grid_plot, point_set_plot};
 use mcint::render::{Image, IrradianceStrategy, RenderOptions, render};
 use mcint::sampler::{Sampler, SamplerError, SamplerKind, Scramble};
+use mcint::work::Local;
 use serde::Serialize;
 use std::error::Error;
 use std::fs;
@@ -85,7 +86,7 @@ fn convergence(args: &Args, quiet: bool) -> Written {
         let png = args.out.join(format!("{file}.png"));
         let csv = args.out.join(format!("{file}.csv"));
         println!("\nconvergence, {} (32 replicates per N):\n", p.name);
-        let curves = converge::study(&p, &study, Some(&csv), quiet)?;
+        let curves = converge::study(&p, &study, Some(&csv), quiet, &Local)?;
         converge::print_slopes(&curves);
         let skipped = converge::unplottable(&curves, &png);
         for w in converge::warnings(&curves).iter().chain(&skipped) {
@@ -157,7 +158,13 @@ fn variance(args: &Args) -> Written {
         p.name
     );
     let path = args.out.join("variance.csv");
-    let rows = variance::table(&p, 4096, 64, args.seed, &AdaptiveMethod::ALL, Some(&path))?;
+    let rows = variance::table(
+        &p,
+        (4096, 64, args.seed),
+        &AdaptiveMethod::ALL,
+        Some(&path),
+        &Local,
+    )?;
     variance::print_table(&rows, 4096);
     Ok(vec![path])
 }

@@ -173,14 +173,13 @@ impl DistributeArgs {
 
     /// The run's result where this process prints it: `None` on MPI ranks other than 0, and
     /// for a shard whose share is done (its state written and reported here).
-    pub fn finish<T>(
+    pub fn finish<T, E: Into<Box<dyn Error>>>(
         &self,
         exec: &Exec,
-        result: Result<T, mcint::estimate::IntegrateError>,
+        result: Result<T, E>,
         json: bool,
     ) -> Result<Option<T>, Box<dyn Error>> {
-        use mcint::estimate::IntegrateError;
-        let partial = match result {
+        let partial = match result.map_err(Into::into) {
             Ok(t) => {
                 exec.close()?;
                 if exec.is_root()
@@ -190,8 +189,10 @@ impl DistributeArgs {
                 }
                 return Ok(exec.is_root().then_some(t));
             }
-            Err(IntegrateError::Work(WorkError::Partial { step, shard })) => (step, shard),
-            Err(e) => return Err(e.into()),
+            Err(e) => match work_error(e.as_ref()) {
+                Some(&WorkError::Partial { step, shard }) => (step, shard),
+                _ => return Err(e),
+            },
         };
         if !exec.is_root() {
             return Ok(None);
@@ -220,5 +221,32 @@ impl DistributeArgs {
             );
         }
         Ok(None)
+    }
+}
+
+/// The executor's error inside the error of a run, if that is what stopped it.
+pub fn work_error<'a>(e: &'a (dyn Error + 'static)) -> Option<&'a WorkError> {
+    use mcint::estimate::IntegrateError;
+    use mcint::experiment::convergence::ConvergenceError;
+    use mcint::experiment::variance::VarianceError;
+    let integrate = |i: &'a IntegrateError| match i {
+        IntegrateError::Work(w) => Some(w),
+        _ => None,
+    };
+    if let Some(w) = e.downcast_ref::<WorkError>() {
+        return Some(w);
+    }
+    if let Some(i) = e.downcast_ref::<IntegrateError>() {
+        return integrate(i);
+    }
+    match e.downcast_ref::<ConvergenceError>() {
+        Some(ConvergenceError::Work(w)) => return Some(w),
+        Some(ConvergenceError::Integrate(i)) => return integrate(i),
+        _ => {}
+    }
+    match e.downcast_ref::<VarianceError>() {
+        Some(VarianceError::Work(w)) => Some(w),
+        Some(VarianceError::Integrate(i)) => integrate(i),
+        _ => None,
     }
 }

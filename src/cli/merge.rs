@@ -4,7 +4,6 @@
 use super::args::JsonArg;
 use super::report::Report;
 use super::{CliResult, Command};
-use mcint::estimate::IntegrateError;
 use mcint::experiment::state::{IntegralState, MAX_STATE_BYTES, Merger, StateError};
 use mcint::work::{MAX_RECORD_BYTES, Record, WorkError};
 use serde::Serialize;
@@ -149,10 +148,7 @@ fn merge_shards(args: Args, quiet: bool) -> CliResult {
 /// Whether `e` says the records lack blocks.
 fn is_incomplete(e: &(dyn std::error::Error + 'static)) -> bool {
     matches!(
-        e.downcast_ref::<IntegrateError>(),
-        Some(IntegrateError::Work(WorkError::Incomplete { .. }))
-    ) || matches!(
-        e.downcast_ref::<WorkError>(),
+        super::distribute::work_error(e),
         Some(WorkError::Incomplete { .. })
     )
 }
@@ -164,6 +160,8 @@ impl Command {
             Command::Integrate(a) => Some(&mut a.distribute),
             Command::Pi(a) => Some(&mut a.distribute),
             Command::Irradiance(a) => Some(&mut a.distribute),
+            Command::Converge(a) => Some(&mut a.distribute),
+            Command::Variance(a) => Some(&mut a.distribute),
             _ => None,
         }
     }

@@ -249,7 +249,6 @@ pub fn mpi_world() -> Option<mpi::topology::SimpleCommunicator> {
 
 /// Runs a command, the worker threads started.
 fn dispatch(command: Command, inv: &Invocation, quiet: bool) -> CliResult {
-    let given = &inv.given[..];
     match command {
         Command::Points(a) => points::run(a),
         Command::Discrepancy(a) => discrepancy::run(a),
@@ -258,8 +257,8 @@ fn dispatch(command: Command, inv: &Invocation, quiet: bool) -> CliResult {
         Command::Merge(a) => merge::run(a, quiet),
         Command::LatticeVector(a) => lattice::run_vector(a),
         Command::Irradiance(a) => irradiance::run(a, inv),
-        Command::Converge(a) => converge::run(a, given, quiet),
-        Command::Variance(a) => variance::run(a, given),
+        Command::Converge(a) => converge::run(a, inv, quiet),
+        Command::Variance(a) => variance::run(a, inv),
         Command::Render(a) => render::run(a, quiet),
         Command::Demo(a) => demo::run(a, quiet),
         Command::Bench(a) => bench::run(a, quiet),

@@ -1,14 +1,16 @@
 //! `mcint variance`: the variance of every sampler and variance-reduction method at equal cost.
 
-use super::CliResult;
 use super::args::{JsonArg, MethodsArg};
+use super::distribute::DistributeArgs;
 use super::problem::ProblemArgs;
+use super::{CliResult, Invocation};
 use mcint::adaptive::AdaptiveMethod;
 use mcint::experiment::problem::Problem;
 use mcint::experiment::variance::{
-    VarianceError, VarianceRow, VarianceWarning, check_methods, records, variance_table,
+    VarianceError, VarianceRow, VarianceWarning, check_methods, records, variance_table_with,
 };
 use mcint::sampler::SamplerKind;
+use mcint::work::Executor;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -32,6 +34,8 @@ pub struct Args {
     methods: MethodsArg,
     #[command(flatten)]
     output: JsonArg,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
 /// What `--json` prints.
@@ -50,13 +54,13 @@ struct Output<'a> {
 /// The table for `problem`, written as CSV when asked: shared with the demo.
 pub fn table(
     problem: &Problem,
-    samples: u64,
-    replicates: u32,
-    seed: u64,
+    (samples, replicates, seed): (u64, u32, u64),
     methods: &[AdaptiveMethod],
     csv: Option<&Path>,
+    exec: &impl Executor,
 ) -> Result<Vec<VarianceRow>, Box<dyn std::error::Error>> {
-    let rows = variance_table(
+    let rows = variance_table_with(
+        exec,
         problem.estimator.as_ref(),
         problem.exact,
         &SamplerKind::ALL.map(SamplerKind::design),
@@ -137,19 +141,20 @@ pub fn print_table(rows: &[VarianceRow], requested: u64) {
     }
 }
 
-pub fn run(args: Args, given: &[String]) -> CliResult {
+pub fn run(args: Args, inv: &Invocation) -> CliResult {
+    let given = &inv.given[..];
     if let Some(p) = &args.csv {
         super::output::check_distinct(&[("--csv", p)])?;
     }
     check_methods(&args.methods.methods).map_err(|e| format!("--methods: {e}"))?;
     let problem = args.problem.resolve(given)?;
+    let exec = args.distribute.executor(inv)?;
     let rows = table(
         &problem,
-        args.samples,
-        args.replicates,
-        args.seed,
+        (args.samples, args.replicates, args.seed),
         &args.methods.methods,
         args.csv.as_deref(),
+        &exec,
     )
     .map_err(|e| match e.downcast_ref::<VarianceError>() {
         Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
@@ -158,7 +163,10 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             format!("--methods: {e}").into()
         }
         _ => e,
-    })?;
+    });
+    let Some(rows) = args.distribute.finish(&exec, rows, args.output.json)? else {
+        return Ok(());
+    };
     if args.output.json {
         let out = Output {
             problem: &problem.name,

@@ -31,7 +31,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeanVar {
     count: u64,
+    // An overflowing sum of squares is infinite: written so that it reads back.
+    #[serde(with = "crate::work::float")]
     mean: f64,
+    #[serde(with = "crate::work::float")]
     m2: f64,
 }
 

@@ -31,7 +31,7 @@ use crate::estimate::{
 };
 use crate::sampler::Design;
 use crate::stream::StreamKey;
-use rayon::prelude::*;
+use crate::work::{Executor, Local, WorkError};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -74,6 +74,9 @@ pub enum ConvergenceError {
     /// An integration failed (or a design of the study cannot be built).
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    /// The executor could not hand back the study's runs.
+    #[error(transparent)]
+    Work(#[from] WorkError),
     /// An adaptive method failed or cannot run at one of the sizes.
     #[error(transparent)]
     Adaptive(#[from] AdaptiveError),
@@ -346,6 +349,22 @@ impl ConvergenceStudy {
         smooth: bool,
         progress: impl Fn() + Sync,
     ) -> Result<Vec<SamplerCurve>, ConvergenceError> {
+        self.run_with(est, exact, smooth, progress, &Local)
+    }
+
+    /// [`run`](Self::run) with its runs (one block each, in task order) computed by `exec`:
+    /// shards, replays, MPI ranks; the same curves every way.
+    ///
+    /// # Errors
+    /// As for [`run`](Self::run); the executor's ([`ConvergenceError::Work`]).
+    pub fn run_with(
+        &self,
+        est: &(impl PointEstimator + ?Sized),
+        exact: f64,
+        smooth: bool,
+        progress: impl Fn() + Sync,
+        exec: &impl Executor,
+    ) -> Result<Vec<SamplerCurve>, ConvergenceError> {
         let dim = est.dim();
         let curves = self.curves(dim, smooth);
         // Every curve needs two sizes for a slope, and every size must be buildable: checked
@@ -383,10 +402,9 @@ impl ConvergenceStudy {
                     .flat_map(move |&(_, n)| (0..self.replicates).map(move |r| (c, n, r)))
             })
             .collect();
-        type Outcome = (f64, f64, Vec<Warning>);
-        let results: Vec<Result<Outcome, ConvergenceError>> = tasks
-            .par_iter()
-            .map(|&(c, n, r)| {
+        let results: Vec<Outcome> = exec.blocks(tasks.len(), &|t| {
+            let (c, n, r) = tasks[t];
+            {
                 let (mean, std_error, warnings) = match self.designs.get(c) {
                     Some(design) => {
                         let sampler = Integrator::with_design(design.clone(), n)
@@ -412,10 +430,13 @@ impl ConvergenceStudy {
                     }
                 };
                 progress();
-                Ok((mean - exact, std_error, warnings))
-            })
-            .collect();
-        let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+                Ok::<_, ConvergenceError>(Outcome {
+                    error: mean - exact,
+                    std_error,
+                    warnings,
+                })
+            }
+        })?;
         let mut out = Vec::new();
         let mut k = 0;
         for curve in curves {
@@ -428,10 +449,10 @@ impl ConvergenceStudy {
                 rows.push(ConvergenceRow {
                     requested,
                     samples: n,
-                    rmse: root_mean_square(reps.iter().map(|(e, _, _)| *e)),
-                    mean_std_error: reps.iter().map(|(_, s, _)| s).sum::<f64>() / r,
+                    rmse: root_mean_square(reps.iter().map(|o| o.error)),
+                    mean_std_error: reps.iter().map(|o| o.std_error).sum::<f64>() / r,
                 });
-                let runs: Vec<&[Warning]> = reps.iter().map(|(_, _, w)| w.as_slice()).collect();
+                let runs: Vec<&[Warning]> = reps.iter().map(|o| o.warnings.as_slice()).collect();
                 warnings.extend(count(n, &runs));
             }
             let (slope, slope_std_error, intercept) = fit_log_log(&rows);
@@ -526,4 +547,14 @@ mod tests {
         assert_eq!(rms(&[f64::INFINITY, 1.0]), f64::INFINITY);
         assert!(rms(&[f64::NAN, 1.0]).is_nan());
     }
+}
+
+/// One run of a study: its error, its own standard error, its warnings.
+#[derive(Debug, Serialize, Deserialize)]
+struct Outcome {
+    #[serde(with = "crate::work::float")]
+    error: f64,
+    #[serde(with = "crate::work::float")]
+    std_error: f64,
+    warnings: Vec<Warning>,
 }

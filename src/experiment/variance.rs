@@ -26,7 +26,7 @@ use crate::estimate::{
 };
 use crate::sampler::{Design, SamplerKind};
 use crate::stream::StreamKey;
-use rayon::prelude::*;
+use crate::work::{Executor, Local, WorkError};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -218,6 +218,9 @@ pub enum VarianceError {
     /// A design cannot be built, or an evaluation failed.
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    /// The executor could not hand back the table's estimates.
+    #[error(transparent)]
+    Work(#[from] WorkError),
     /// An adaptive method cannot run at this budget, or failed.
     #[error(transparent)]
     Adaptive(#[from] AdaptiveError),
@@ -282,6 +285,35 @@ pub fn variance_table(
     seed: u64,
     adaptive: &[AdaptiveMethod],
 ) -> Result<Vec<VarianceRow>, VarianceError> {
+    variance_table_with(
+        &Local,
+        est,
+        exact,
+        designs,
+        evaluations,
+        replicates,
+        seed,
+        adaptive,
+    )
+}
+
+/// [`variance_table`] with its estimates (one block each, method-major) computed by `exec`:
+/// shards, replays, MPI ranks; the same table every way.
+///
+/// # Errors
+/// As for [`variance_table`]; the executor's ([`VarianceError::Work`]).
+// The table's seven arguments and where its blocks run.
+#[allow(clippy::too_many_arguments)]
+pub fn variance_table_with(
+    exec: &impl Executor,
+    est: &(impl PointEstimator + ?Sized),
+    exact: f64,
+    designs: &[Arc<dyn Design>],
+    evaluations: u64,
+    replicates: u32,
+    seed: u64,
+    adaptive: &[AdaptiveMethod],
+) -> Result<Vec<VarianceRow>, VarianceError> {
     if !(2..=MAX_STUDY_REPLICATES).contains(&replicates) {
         return Err(VarianceError::Replicates(replicates));
     }
@@ -327,9 +359,9 @@ pub fn variance_table(
     let tasks: Vec<(usize, u32)> = (0..methods.len())
         .flat_map(|m| (0..replicates).map(move |r| (m, r)))
         .collect();
-    let estimates: Vec<Result<(f64, Vec<Warning>), VarianceError>> = tasks
-        .par_iter()
-        .map(|&(m, r)| {
+    let estimates: Vec<Estimated> = exec.blocks(tasks.len(), &|t| {
+        let (m, r) = tasks[t];
+        {
             let method = methods[m].1;
             let sampler = || {
                 integrator(m)
@@ -337,7 +369,7 @@ pub fn variance_table(
                     .map_err(IntegrateError::from)
             };
             let policy = NonFinitePolicy::Error;
-            Ok((
+            Ok::<_, VarianceError>(Estimated(
                 match method {
                     Method::Plain => mean(&evaluate_design(est, &sampler()?, policy)?.0[0]),
                     Method::Antithetic => {
@@ -352,14 +384,13 @@ pub fn variance_table(
                     Method::Adaptive(a) => {
                         let seed = StreamKey::new(seed).child(m as u64).replicate(r).get();
                         let e = a.estimate(est, evaluations, seed)?;
-                        return Ok((e.estimate.mean, e.warnings));
+                        return Ok(Estimated(e.estimate.mean, e.warnings));
                     }
                 },
                 Vec::new(),
             ))
-        })
-        .collect();
-    let estimates = estimates.into_iter().collect::<Result<Vec<_>, _>>()?;
+        }
+    })?;
     let mut rows: Vec<VarianceRow> = methods
         .iter()
         .zip(estimates.chunks(replicates as usize))
@@ -413,6 +444,10 @@ pub fn variance_table(
     }
     Ok(rows)
 }
+
+/// One estimate of a table: its value and warnings.
+#[derive(Debug, Serialize, Deserialize)]
+struct Estimated(#[serde(with = "crate::work::float")] f64, Vec<Warning>);
 
 fn mean(acc: &MeanVar) -> f64 {
     acc.mean().unwrap_or(f64::NAN)

@@ -31,6 +31,7 @@
 //! ```
 
 mod error;
+pub mod float;
 mod local;
 #[cfg(feature = "mpi")]
 pub mod mpi;

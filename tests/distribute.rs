@@ -22,15 +22,27 @@ fn result(o: &std::process::Output, args: &[&str]) -> Value {
         String::from_utf8_lossy(&o.stderr)
     );
     let mut v: Value = serde_json::from_str(&stdout(o)).unwrap();
-    v.as_object_mut().unwrap().remove("elapsed_s");
+    for timing in ["elapsed_s", "seconds", "rays_per_second"] {
+        v.as_object_mut().unwrap().remove(timing);
+    }
     v
 }
 
-/// The result of `args` run whole, and by `n` shards driven round by round to completion.
-fn whole_and_sharded(args: &[&str], n: u64, dir: &Path) -> (Value, Value, usize) {
+/// The result of `args` run whole, and by `n` shards driven round by round to completion; with
+/// `file`, the bytes the whole run and the merge wrote there too.
+fn whole_and_sharded(
+    args: &[&str],
+    n: u64,
+    dir: &Path,
+    file: Option<&Path>,
+) -> ((Value, Vec<u8>), (Value, Vec<u8>), usize) {
+    let bytes = || file.map_or(Vec::new(), |f| std::fs::read(f).unwrap());
     let mut whole: Vec<&str> = args.to_vec();
     whole.push("--json");
-    let expected = result(&mcint(&whole, Some("2")), &whole);
+    let expected = (result(&mcint(&whole, Some("2")), &whole), bytes());
+    if let Some(f) = file {
+        std::fs::remove_file(f).unwrap();
+    }
 
     let folder = dir.join(format!("shards-{n}"));
     std::fs::create_dir_all(&folder).unwrap();
@@ -57,7 +69,7 @@ fn whole_and_sharded(args: &[&str], n: u64, dir: &Path) -> (Value, Value, usize)
         m.extend(parts.iter().map(String::as_str));
         let o = mcint(&m, None);
         match o.status.code() {
-            Some(0) => return (expected, result(&o, &m), round),
+            Some(0) => return (expected, (result(&o, &m), bytes()), round),
             // Not done: a run of several steps needs another round.
             Some(3) => assert!(o.stdout.is_empty()),
             _ => panic!("{m:?}: {o:?}"),
@@ -69,8 +81,64 @@ fn whole_and_sharded(args: &[&str], n: u64, dir: &Path) -> (Value, Value, usize)
 fn check(name: &str, args: &[&str]) {
     let dir = temp_dir(&format!("distribute-{name}"));
     for n in [1, 2, 3, 7] {
-        let (expected, merged, rounds) = whole_and_sharded(args, n, &dir);
+        let (expected, merged, rounds) = whole_and_sharded(args, n, &dir, None);
         assert_eq!(expected, merged, "{args:?}, {n} shards, {rounds} rounds");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn converge_and_variance() {
+    let dir = temp_dir("distribute-studies");
+    let plot = dir.join("c.png");
+    let p = plot.to_str().unwrap();
+    check(
+        "converge",
+        &[
+            "converge",
+            "--problem",
+            "pi",
+            "--samplers",
+            "uniform,sobol",
+            "--max-samples",
+            "512",
+            "--replicates",
+            "4",
+            "--out",
+            p,
+        ],
+    );
+    check(
+        "variance",
+        &[
+            "variance",
+            "--problem",
+            "pi",
+            "--samples",
+            "256",
+            "--replicates",
+            "4",
+        ],
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn renders_give_the_same_image_bytes() {
+    let dir = temp_dir("distribute-render");
+    for ext in ["pfm", "png", "exr"] {
+        let image = dir.join(format!("cornell.{ext}"));
+        let out = image.to_str().unwrap();
+        let args = [
+            "render", "--scene", "cornell", "--width", "12", "--height", "9", "--spp", "4",
+            "--out", out,
+        ];
+        for n in [1, 2, 3, 7] {
+            let shards = dir.join(ext);
+            std::fs::create_dir_all(&shards).unwrap();
+            let (expected, merged, _) = whole_and_sharded(&args, n, &shards, Some(&image));
+            assert_eq!(expected, merged, "{args:?}, {n} shards");
+        }
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -245,8 +245,12 @@ pub fn work_error<'a>(e: &'a (dyn Error + 'static)) -> Option<&'a WorkError> {
         _ => {}
     }
     match e.downcast_ref::<VarianceError>() {
-        Some(VarianceError::Work(w)) => Some(w),
-        Some(VarianceError::Integrate(i)) => integrate(i),
+        Some(VarianceError::Work(w)) => return Some(w),
+        Some(VarianceError::Integrate(i)) => return integrate(i),
+        _ => {}
+    }
+    match e.downcast_ref::<mcint::render::RenderError>() {
+        Some(mcint::render::RenderError::Work(w)) => Some(w),
         _ => None,
     }
 }

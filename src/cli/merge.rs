@@ -162,6 +162,7 @@ impl Command {
             Command::Irradiance(a) => Some(&mut a.distribute),
             Command::Converge(a) => Some(&mut a.distribute),
             Command::Variance(a) => Some(&mut a.distribute),
+            Command::Render(a) => Some(&mut a.distribute),
             _ => None,
         }
     }

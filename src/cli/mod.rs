@@ -259,7 +259,7 @@ fn dispatch(command: Command, inv: &Invocation, quiet: bool) -> CliResult {
         Command::Irradiance(a) => irradiance::run(a, inv),
         Command::Converge(a) => converge::run(a, inv, quiet),
         Command::Variance(a) => variance::run(a, inv),
-        Command::Render(a) => render::run(a, quiet),
+        Command::Render(a) => render::run(a, inv, quiet),
         Command::Demo(a) => demo::run(a, quiet),
         Command::Bench(a) => bench::run(a, quiet),
     }

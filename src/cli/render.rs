@@ -1,10 +1,11 @@
 //! `mcint render`: the path tracer on a built-in scene or a TOML file.
 
-use super::CliResult;
 use super::args::{JsonArg, SamplerArgs};
+use super::distribute::DistributeArgs;
+use super::{CliResult, Invocation};
 use mcint::experiment::scenes;
 use mcint::render::{
-    Adaptive, Image, LightStrategy, RenderError, RenderOptions, check_image_path, render,
+    Adaptive, Image, LightStrategy, RenderError, RenderOptions, check_image_path, render_with,
 };
 use mcint::sampler::Design;
 use serde::Serialize;
@@ -75,6 +76,8 @@ pub struct Args {
     reference: Option<PathBuf>,
     #[command(flatten)]
     output: JsonArg,
+    #[command(flatten)]
+    pub distribute: DistributeArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -112,7 +115,7 @@ fn term_path(path: &Path, k: usize) -> PathBuf {
     path.with_file_name(format!("{stem}-term{k}.{ext}"))
 }
 
-pub fn run(args: Args, quiet: bool) -> CliResult {
+pub fn run(args: Args, inv: &Invocation, quiet: bool) -> CliResult {
     let scene = scenes::load(&args.scene)?;
     let opts = RenderOptions {
         width: args.width.unwrap_or(scene.settings.width),
@@ -180,11 +183,15 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
                 .map_err(|e| format!("--reference: {e}"))
         })
         .transpose()?;
+    let exec = args.distribute.executor(inv)?;
     let bar = super::progress::bar(u64::from(opts.height), "rows", quiet);
     let start = Instant::now();
-    let r = render(&scene, &opts, || bar.inc(1))?;
+    let r = render_with(&scene, &opts, || bar.inc(1), &exec);
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    let Some(r) = args.distribute.finish(&exec, r, args.output.json)? else {
+        return Ok(());
+    };
     let mut files = super::output::Written::default();
     files.write("--out", &args.out, || r.image.write(&args.out))?;
     let mut written = vec![args.out.clone()];

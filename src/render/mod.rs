@@ -50,6 +50,6 @@ pub use irradiance::{Irradiance, IrradianceError, IrradianceStrategy};
 pub use material::{MAX_EMISSION, Material, MaterialError};
 pub use mesh::{MATERIAL_LIBRARY_MAX_BYTES, MESH_BYTES_PER_TRIANGLE, MESH_MAX_BYTES, MeshError};
 pub use options::{LightStrategy, RenderError, RenderOptions};
-pub use renderer::{Render, render};
+pub use renderer::{Render, render, render_with};
 pub use scene::{Scene, SceneError, Settings};
 pub use scene_file::{SCENE_FILE_MAX_BYTES, SceneFileError, SceneFileProblem};

@@ -215,4 +215,8 @@ pub enum RenderError {
         .0.budget.limit
     )]
     TooLarge(MemoryError),
+    /// The executor could not hand back the rows: a shard's share done, records missing or of
+    /// another run, a failing rank.
+    #[error(transparent)]
+    Work(#[from] crate::work::WorkError),
 }

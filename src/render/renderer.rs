@@ -9,8 +9,11 @@ use super::pixel_samples::{PixelSamples, pairs};
 use super::scene::Scene;
 use super::wavefront::Wavefront;
 use crate::estimate::MeanVar;
+use crate::work::float::Float;
+use crate::work::{Executor, Local, WorkError};
 use glam::DVec3;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// A finished render.
 #[derive(Clone, Debug)]
@@ -28,6 +31,152 @@ pub struct Render {
     pub spp_map: Option<Image>,
     /// Rays traced (camera, bounce and shadow rays).
     pub rays: u64,
+}
+
+/// What every row reads.
+struct RowContext<'a> {
+    scene: &'a Scene,
+    opts: &'a RenderOptions,
+    camera: &'a CameraRays,
+    /// The pilot's and the value stage's seeds, for adaptive sampling.
+    seeds: Option<[u64; 2]>,
+}
+
+impl RowContext<'_> {
+    /// Renders the pixels of `row` into it; returns the rays traced.
+    fn row(&self, w: &mut Worker, mut row: RowOut) -> u64 {
+        let (scene, opts, camera) = (self.scene, self.opts, self.camera);
+        let mut rays = 0u64;
+        for x in 0..opts.width {
+            let pixel = [x, row.y];
+            let (spp, (r, stats)) = match (opts.adaptive, self.seeds) {
+                (Some(a), Some([pilot, value])) => {
+                    let at = (scene, opts, camera);
+                    let (r, stats) = w.trace(at, pixel, a.min_spp as usize, pilot);
+                    rays += r;
+                    let n = opts.design.size_at_least(u64::from(a.plan(&stats)), 2);
+                    let n = n.map_or(a.max_spp, |n| n.min(u64::from(a.max_spp)) as u32);
+                    if let Some(m) = &mut row.spp_map {
+                        m[x as usize] = DVec3::splat(f64::from(a.min_spp + n));
+                    }
+                    (n as usize, w.trace(at, pixel, n as usize, value))
+                }
+                _ => (
+                    opts.spp as usize,
+                    w.trace((scene, opts, camera), pixel, opts.spp as usize, opts.seed),
+                ),
+            };
+            rays += r;
+            let used = w.paths.used();
+            for (k, a) in w.terms[..used].iter_mut().enumerate() {
+                *a = w.paths.term(k).iter().fold(DVec3::ZERO, |a, t| a + *t);
+            }
+            let x = x as usize;
+            row.image[x] = DVec3::from_array(stats.map(|m| m.mean().unwrap_or(0.0)));
+            if let Some(e) = &mut row.std_error {
+                e[x] = DVec3::from_array(stats.map(|m| m.std_error().unwrap_or(0.0)));
+            }
+            for (out, t) in row.terms.iter_mut().zip(&w.terms[..used]) {
+                out[x] = *t / spp as f64;
+            }
+        }
+        rays
+    }
+}
+
+/// A row's outputs in buffers of its own, for a row computed as a block.
+struct OwnedRow {
+    y: u32,
+    image: Vec<DVec3>,
+    std_error: Option<Vec<DVec3>>,
+    spp_map: Option<Vec<DVec3>>,
+    terms: Vec<Vec<DVec3>>,
+}
+
+impl OwnedRow {
+    fn new(opts: &RenderOptions, y: u32) -> Self {
+        let row = || vec![DVec3::ZERO; opts.width as usize];
+        OwnedRow {
+            y,
+            image: row(),
+            std_error: opts.std_error.then(row),
+            spp_map: opts.adaptive.is_some().then(row),
+            terms: if opts.terms {
+                (0..=opts.max_depth).map(|_| row()).collect()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    fn out(&mut self) -> RowOut<'_> {
+        RowOut {
+            y: self.y,
+            image: &mut self.image,
+            std_error: self.std_error.as_deref_mut(),
+            spp_map: self.spp_map.as_deref_mut(),
+            terms: self.terms.iter_mut().map(Vec::as_mut_slice).collect(),
+        }
+    }
+
+    fn result(self, rays: u64) -> RowResult {
+        let flat = |v: &[DVec3]| v.iter().flat_map(|p| p.to_array()).map(Float).collect();
+        RowResult {
+            image: flat(&self.image),
+            std_error: self.std_error.as_deref().map(flat),
+            spp_map: self.spp_map.as_deref().map(flat),
+            terms: self.terms.iter().map(|t| flat(t)).collect(),
+            rays,
+        }
+    }
+}
+
+/// A row computed as a block: its outputs, three numbers a pixel, and its rays.
+#[derive(Debug, Serialize, Deserialize)]
+struct RowResult {
+    image: Vec<Float>,
+    std_error: Option<Vec<Float>>,
+    spp_map: Option<Vec<Float>>,
+    terms: Vec<Vec<Float>>,
+    rays: u64,
+}
+
+impl RowResult {
+    /// Copies the row into the images; returns its rays.
+    ///
+    /// # Errors
+    /// [`RenderError::Work`] for a row whose shape is not this render's (a damaged record).
+    fn copy_into(self, row: RowOut) -> Result<u64, RenderError> {
+        fn copy(dst: &mut [DVec3], src: &[Float], y: u32) -> Result<(), RenderError> {
+            if src.len() != 3 * dst.len() {
+                return Err(RenderError::Work(WorkError::Decode {
+                    step: 0,
+                    index: y as usize,
+                    reason: format!("{} numbers for a row of {} pixels", src.len(), dst.len()),
+                }));
+            }
+            for (d, s) in dst.iter_mut().zip(src.chunks_exact(3)) {
+                *d = DVec3::new(s[0].0, s[1].0, s[2].0);
+            }
+            Ok(())
+        }
+        let y = row.y;
+        copy(row.image, &self.image, y)?;
+        for (dst, src) in [(row.std_error, self.std_error), (row.spp_map, self.spp_map)] {
+            match (dst, src) {
+                (Some(d), Some(s)) => copy(d, &s, y)?,
+                (None, None) => {}
+                _ => copy(&mut [], &[Float(0.0)], y)?,
+            }
+        }
+        if row.terms.len() != self.terms.len() {
+            copy(&mut [], &[Float(0.0)], y)?;
+        }
+        for (d, s) in row.terms.into_iter().zip(&self.terms) {
+            copy(d, s, y)?;
+        }
+        Ok(self.rays)
+    }
 }
 
 /// One image row's share of every requested output.
@@ -108,6 +257,21 @@ pub fn render(
     opts: &RenderOptions,
     progress: impl Fn() + Sync,
 ) -> Result<Render, RenderError> {
+    render_with(scene, opts, progress, &Local)
+}
+
+/// [`render`] with its rows (one block each) computed by `exec`: shards, replays, MPI ranks;
+/// the same pixels every way. Rows computed here and kept nowhere are written straight into the
+/// images; others are handed back and copied in.
+///
+/// # Errors
+/// As for [`render`]; the executor's ([`RenderError::Work`]).
+pub fn render_with(
+    scene: &Scene,
+    opts: &RenderOptions,
+    progress: impl Fn() + Sync,
+    exec: &impl Executor,
+) -> Result<Render, RenderError> {
     opts.check(rayon::current_num_threads())?;
     let camera = scene.camera.rays(opts.width, opts.height);
     let terms_n = opts.max_depth as usize + 1;
@@ -136,51 +300,36 @@ pub fn render(
             terms: term_rows.iter_mut().filter_map(Iterator::next).collect(),
         })
         .collect();
-    let seeds = opts.adaptive.map(|_| Adaptive::seeds(opts.seed));
-    let rays = rows
-        .into_par_iter()
-        .map_init(
-            || Worker::new(opts),
-            |w, mut row| {
-                let mut rays = 0u64;
-                for x in 0..opts.width {
-                    let pixel = [x, row.y];
-                    let (spp, (r, stats)) = match (opts.adaptive, seeds) {
-                        (Some(a), Some([pilot, value])) => {
-                            let at = (scene, opts, &camera);
-                            let (r, stats) = w.trace(at, pixel, a.min_spp as usize, pilot);
-                            rays += r;
-                            let n = opts.design.size_at_least(u64::from(a.plan(&stats)), 2);
-                            let n = n.map_or(a.max_spp, |n| n.min(u64::from(a.max_spp)) as u32);
-                            if let Some(m) = &mut row.spp_map {
-                                m[x as usize] = DVec3::splat(f64::from(a.min_spp + n));
-                            }
-                            (n as usize, w.trace(at, pixel, n as usize, value))
-                        }
-                        _ => (
-                            opts.spp as usize,
-                            w.trace((scene, opts, &camera), pixel, opts.spp as usize, opts.seed),
-                        ),
-                    };
-                    rays += r;
-                    let used = w.paths.used();
-                    for (k, a) in w.terms[..used].iter_mut().enumerate() {
-                        *a = w.paths.term(k).iter().fold(DVec3::ZERO, |a, t| a + *t);
-                    }
-                    let x = x as usize;
-                    row.image[x] = DVec3::from_array(stats.map(|m| m.mean().unwrap_or(0.0)));
-                    if let Some(e) = &mut row.std_error {
-                        e[x] = DVec3::from_array(stats.map(|m| m.std_error().unwrap_or(0.0)));
-                    }
-                    for (out, t) in row.terms.iter_mut().zip(&w.terms[..used]) {
-                        out[x] = *t / spp as f64;
-                    }
-                }
-                progress();
-                rays
-            },
-        )
-        .sum();
+    let cx = RowContext {
+        scene,
+        opts,
+        camera: &camera,
+        seeds: opts.adaptive.map(|_| Adaptive::seeds(opts.seed)),
+    };
+    let rays = if exec.local_only() {
+        rows.into_par_iter()
+            .map_init(
+                || Worker::new(opts),
+                |w, row| {
+                    let rays = cx.row(w, row);
+                    progress();
+                    rays
+                },
+            )
+            .sum()
+    } else {
+        let done: Vec<RowResult> = exec.blocks(rows.len(), &|y| {
+            let mut owned = OwnedRow::new(opts, y as u32);
+            let rays = cx.row(&mut Worker::new(opts), owned.out());
+            progress();
+            Ok::<_, RenderError>(owned.result(rays))
+        })?;
+        let mut rays = 0;
+        for (row, r) in rows.into_iter().zip(done) {
+            rays += r.copy_into(row)?;
+        }
+        rays
+    };
     Ok(Render {
         image,
         std_error,

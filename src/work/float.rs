@@ -20,6 +20,7 @@
 
 use serde::de::{self, Deserializer, Visitor};
 use serde::ser::Serializer;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Writes `x`: a number when finite, else `"NaN"`, `"inf"` or `"-inf"`.
@@ -76,3 +77,8 @@ impl Visitor<'_> for FloatVisitor {
         }
     }
 }
+
+/// An `f64` written by this module's rules, for sequences of them (`Vec<Float>`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Float(#[serde(with = "self")] pub f64);

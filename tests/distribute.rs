@@ -28,6 +28,9 @@ fn result(o: &std::process::Output, args: &[&str]) -> Value {
     v
 }
 
+/// A run's JSON (timings aside) and the bytes of the file it wrote, if one is compared.
+type Outcome = (Value, Vec<u8>);
+
 /// The result of `args` run whole, and by `n` shards driven round by round to completion; with
 /// `file`, the bytes the whole run and the merge wrote there too.
 fn whole_and_sharded(
@@ -35,7 +38,7 @@ fn whole_and_sharded(
     n: u64,
     dir: &Path,
     file: Option<&Path>,
-) -> ((Value, Vec<u8>), (Value, Vec<u8>), usize) {
+) -> (Outcome, Outcome, usize) {
     let bytes = || file.map_or(Vec::new(), |f| std::fs::read(f).unwrap());
     let mut whole: Vec<&str> = args.to_vec();
     whole.push("--json");

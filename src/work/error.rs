@@ -110,6 +110,11 @@ pub enum WorkError {
         /// Why.
         reason: String,
     },
+    /// The record of the blocks' results would not fit in memory.
+    #[error(
+        "{0}; record fewer blocks (leave out --state-out or the checkpoint) or use fewer points"
+    )]
+    Memory(#[from] crate::memory::MemoryError),
     /// Reading a record failed.
     #[error(transparent)]
     Input(#[from] InputError),

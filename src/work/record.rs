@@ -3,6 +3,7 @@
 use super::WorkError;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use serde_json::value::RawValue;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -61,13 +62,13 @@ impl RunId {
 }
 
 /// The known blocks of one step.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Step {
     /// The step's number of blocks.
     pub count: usize,
-    /// The results of the blocks known, by index.
-    pub blocks: BTreeMap<usize, Value>,
+    /// The results of the blocks known, by index, as the JSON text they were written as.
+    pub blocks: BTreeMap<usize, Box<RawValue>>,
 }
 
 /// The finished blocks of a run, step by step, with the run's identity.
@@ -75,7 +76,7 @@ pub struct Step {
 /// A record is the run's own output: its identity and shape are checked when it is read and
 /// merged, and a block that two records both hold must agree; the numbers themselves are
 /// trusted (a record edited by hand gives what it says).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Record {
     format: String,
@@ -109,13 +110,18 @@ impl Record {
             path: path.to_owned(),
             reason,
         };
-        let value: Value = serde_json::from_str(&text).map_err(|e| format(e.to_string()))?;
-        match value.get("format").and_then(Value::as_str) {
+        /// The format tag alone, read before the rest.
+        #[derive(Deserialize)]
+        struct Tag {
+            format: Option<String>,
+        }
+        let tag: Tag = serde_json::from_str(&text).map_err(|e| format(e.to_string()))?;
+        match tag.format.as_deref() {
             Some(RECORD_FORMAT) => {}
             Some(other) => return Err(format(format!("its format is {other:?}"))),
             None => return Err(format("it has no format tag".to_owned())),
         }
-        let record: Record = serde_json::from_value(value).map_err(|e| format(e.to_string()))?;
+        let record: Record = serde_json::from_str(&text).map_err(|e| format(e.to_string()))?;
         for (s, step) in record.steps.iter().enumerate() {
             if let Some((&last, _)) = step.blocks.last_key_value()
                 && last >= step.count
@@ -158,9 +164,21 @@ impl Record {
         self.steps.iter().map(|s| s.blocks.len()).sum()
     }
 
+    /// The bytes of the blocks' results held, as JSON text.
+    pub fn bytes(&self) -> u64 {
+        self.steps
+            .iter()
+            .flat_map(|s| s.blocks.values())
+            .map(|v| v.get().len() as u64)
+            .sum()
+    }
+
     /// The result of block `index` of step `step`, if known.
-    pub fn get(&self, step: usize, index: usize) -> Option<&Value> {
-        self.steps.get(step).and_then(|s| s.blocks.get(&index))
+    pub fn get(&self, step: usize, index: usize) -> Option<&RawValue> {
+        self.steps
+            .get(step)
+            .and_then(|s| s.blocks.get(&index))
+            .map(AsRef::as_ref)
     }
 
     /// The step `step` of `count` blocks, made if new.
@@ -203,7 +221,7 @@ impl Record {
             let mine = self.step_mut(s, step.count, path)?;
             for (index, value) in step.blocks {
                 match mine.blocks.get(&index) {
-                    Some(v) if *v != value => {
+                    Some(v) if v.get() != value.get() => {
                         return Err(WorkError::Conflict {
                             path: path.to_owned(),
                             step: s,

@@ -97,6 +97,8 @@ struct Book {
     /// This process's checkpoint file name, without the folder.
     file_name: String,
     record: Mutex<Record>,
+    /// The bytes of results recorded here (not those read in).
+    bytes: Mutex<u64>,
     last_save: Mutex<Instant>,
 }
 
@@ -114,6 +116,7 @@ impl<X: Executor> Tracked<X> {
                 checkpoint: None,
                 file_name,
                 record: Mutex::new(Record::new(run, invocation)),
+                bytes: Mutex::new(0),
                 last_save: Mutex::new(Instant::now()),
             },
         }
@@ -197,14 +200,20 @@ impl Book {
         if !self.recording {
             return Ok(());
         }
-        let value = serde_json::to_value(t).map_err(|e| WorkError::Decode {
-            step,
-            index,
-            reason: e.to_string(),
-        })?;
+        let value = encode(step, index, t)?;
         let mut record = self.lock();
+        self.account(value.get().len())?;
         record.steps[step].blocks.insert(index, value);
         self.save_if_due(&record)
+    }
+
+    /// Counts `bytes` more of recorded results against the memory budget.
+    fn account(&self, bytes: usize) -> Result<(), WorkError> {
+        let mut held = self.bytes.lock().unwrap_or_else(|e| e.into_inner());
+        *held += bytes as u64;
+        // A record is held as its text, and written as a copy of it.
+        crate::memory::check("the record of the blocks' results", held.saturating_mul(2))?;
+        Ok(())
     }
 
     /// Writes the checkpoint if the last one is `every` old.
@@ -273,11 +282,8 @@ impl<X: Executor> Executor for Tracked<X> {
             let mut record = book.lock();
             for (&i, t) in todo.iter().zip(&computed) {
                 if record.get(step, i).is_none() {
-                    let value = serde_json::to_value(t).map_err(|e| WorkError::Decode {
-                        step,
-                        index: i,
-                        reason: e.to_string(),
-                    })?;
+                    let value = encode(step, i, t)?;
+                    book.account(value.get().len())?;
                     record.steps[step].blocks.insert(i, value);
                 }
             }
@@ -327,6 +333,19 @@ impl<X: Executor> Executor for Tracked<X> {
     fn process_name(&self) -> String {
         self.inner.process_name()
     }
+}
+
+/// A block's result as JSON text.
+fn encode<T: BlockResult>(
+    step: usize,
+    index: usize,
+    t: &T,
+) -> Result<Box<serde_json::value::RawValue>, WorkError> {
+    serde_json::value::to_raw_value(t).map_err(|e| WorkError::Decode {
+        step,
+        index,
+        reason: e.to_string(),
+    })
 }
 
 #[cfg(test)]
@@ -388,7 +407,9 @@ mod tests {
         let a = Tracked::new(Local, run(), vec![]).recording();
         two_steps(&a).unwrap();
         let mut bad = a.record();
-        bad.steps[0].blocks.insert(2, serde_json::json!(99));
+        bad.steps[0]
+            .blocks
+            .insert(2, serde_json::value::to_raw_value(&99).unwrap());
         let mut merged = a.record();
         let e = merged.absorb(bad, Path::new("bad.json")).unwrap_err();
         assert!(

@@ -46,6 +46,7 @@
 //! | [`warp`] | maps from the square to disks, spheres, triangles, the normal law; a χ² harness | [`warp::chi2`] |
 //! | [`estimate`] | mergeable mean/variance, the [`Integrator`](estimate::Integrator), importance sampling, MIS, control variates, antithetics, runs to a tolerance | [`estimate::Integrator`] |
 //! | [`adaptive`] | the VEGAS map, VEGAS, VEGAS+ and MISER | [`adaptive::Vegas`] |
+//! | `measure` (feature `measure`) | Gaussian, Brownian and box measures from the unit cube; option payoffs | `measure::FinancialOption` |
 //! | [`geometry`], [`light`] | rays, shapes and their area sampling; area lights and environments | [`light::LightSet`] |
 //! | `render` (feature `render`) | the path tracer, scenes and scene files, images | `render::Renderer` |
 //! | `experiment` (feature `experiment`) | problems with exact answers, convergence studies, variance tables, state files | `experiment::problem` |
@@ -78,6 +79,8 @@ pub mod geometry;
 mod hash;
 pub mod io;
 pub mod light;
+#[cfg(feature = "measure")]
+pub mod measure;
 pub mod memory;
 pub mod name;
 #[cfg(feature = "plot")]

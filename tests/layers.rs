@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// The library's modules, lowest first: core utilities, the core (samplers, warps, estimators,
 /// discrepancies), then geometry → light → render → experiment → plot.
-const ORDER: [&str; 15] = [
+const ORDER: [&str; 16] = [
     "hash",
     "name",
     "memory",
@@ -18,6 +18,7 @@ const ORDER: [&str; 15] = [
     "warp",
     "estimate",
     "adaptive",
+    "measure",
     "geometry",
     "light",
     "render",

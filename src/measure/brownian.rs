@@ -10,8 +10,9 @@ named! {
 PathDecomposition, "decomposition" {
     /// The covariance's PCA factor ([`Decomposition::Pca`]): `z₁` carries the most variance.
     Pca => "pca",
-    /// The Cholesky factor ([`Decomposition::Cholesky`]): the random walk
-    /// `W(tⱼ) = W(tⱼ₋₁) + √Δt zⱼ`.
+    /// The Cholesky factor of the covariance, which for Brownian motion is the random walk
+    /// `W(tⱼ) = W(tⱼ₋₁) + √(tⱼ − tⱼ₋₁) zⱼ` (the factor's entries are `√Δt` on and below the
+    /// diagonal), built as that walk: `O(d)` per path.
     Cholesky => "cholesky",
     /// The Brownian bridge: `z₁` gives `W(T)`, the next ones the midpoints in van der Corput
     /// order (`T/2`, then `T/4` and `3T/4`, …), each point drawn from its law given its two
@@ -35,7 +36,11 @@ struct BridgeStep {
 
 #[derive(Clone, Debug, PartialEq)]
 enum Construction {
+    /// The PCA factor (with the mean and diffusion in it).
     Factor(Gaussian),
+    /// The random walk's step deviations `√(tⱼ − tⱼ₋₁)`.
+    Walk(Vec<f64>),
+    /// The bridge's steps.
     Bridge(Vec<BridgeStep>),
 }
 
@@ -83,18 +88,18 @@ impl BrownianMotion {
         let diffusion = finite("the diffusion", diffusion, true)?;
         let times: Vec<f64> = (1..=d).map(|j| t_final * j as f64 / d as f64).collect();
         let construction = match decomposition {
-            PathDecomposition::Pca | PathDecomposition::Cholesky => {
+            PathDecomposition::Pca => {
                 let mean: Vec<f64> = times.iter().map(|t| drift * t).collect();
                 let cov: Vec<f64> = (0..d * d)
                     .map(|k| diffusion * times[k / d].min(times[k % d]))
                     .collect();
-                let dec = if decomposition == PathDecomposition::Pca {
-                    Decomposition::Pca
-                } else {
-                    Decomposition::Cholesky
-                };
-                Construction::Factor(Gaussian::new(&mean, &cov, dec)?)
+                Construction::Factor(Gaussian::new(&mean, &cov, Decomposition::Pca)?)
             }
+            PathDecomposition::Cholesky => Construction::Walk(
+                (0..d)
+                    .map(|j| (times[j] - if j == 0 { 0.0 } else { times[j - 1] }).sqrt())
+                    .collect(),
+            ),
             PathDecomposition::BrownianBridge => Construction::Bridge(bridge(&times)),
         };
         Ok(BrownianMotion {
@@ -138,18 +143,25 @@ impl BrownianMotion {
     #[inline]
     pub(super) fn from_normals(&self, z: &[f64], w: &mut [f64]) {
         match &self.construction {
-            Construction::Factor(g) => g.from_normals(z, w),
+            Construction::Factor(g) => return g.from_normals(z, w),
+            Construction::Walk(sd) => {
+                let mut sum = 0.0;
+                for ((w, sd), z) in w.iter_mut().zip(sd).zip(z) {
+                    sum += sd * z;
+                    *w = sum;
+                }
+            }
             Construction::Bridge(steps) => {
                 for (s, &z) in steps.iter().zip(z) {
                     let left = s.left.map_or(0.0, |l| w[l]);
                     let right = s.right.map_or(0.0, |r| w[r]);
                     w[s.j] = s.wl * left + s.wr * right + s.sd * z;
                 }
-                let scale = self.diffusion.sqrt();
-                for (w, t) in w.iter_mut().zip(&self.times) {
-                    *w = self.drift * t + scale * *w;
-                }
             }
+        }
+        let scale = self.diffusion.sqrt();
+        for (w, t) in w.iter_mut().zip(&self.times) {
+            *w = self.drift * t + scale * *w;
         }
     }
 }

@@ -37,7 +37,10 @@ fn moments(measure: &impl Measure, n: u64, seed: u64) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
 }
 
 const MEAN: [f64; 3] = [1.0, -2.0, 0.5];
@@ -62,7 +65,11 @@ fn factors_reproduce_the_covariance() {
     for dec in [Decomposition::Pca, Decomposition::Cholesky] {
         let a = Gaussian::new(&MEAN, &COV, dec).unwrap().factor().to_vec();
         let aat: Vec<f64> = (0..9)
-            .map(|k| (0..3).map(|j| a[(k / 3) * 3 + j] * a[(k % 3) * 3 + j]).sum())
+            .map(|k| {
+                (0..3)
+                    .map(|j| a[(k / 3) * 3 + j] * a[(k % 3) * 3 + j])
+                    .sum()
+            })
             .collect();
         assert!(max_diff(&aat, &COV) < 1e-14, "{dec}: {aat:?}");
     }
@@ -172,10 +179,17 @@ fn uniform_boxes_average_or_integrate() {
     let run = Integrator::new(SamplerKind::Sobol, 1024).seed(2);
     let prob = Uniform::new(&[1.0, 0.0], &[3.0, 4.0]).unwrap();
     let leb = Uniform::lebesgue(&[1.0, 0.0], &[3.0, 4.0]).unwrap();
-    let mean = run.run(&MeasureIntegrand::new(&prob, 1, f)).unwrap()[0].estimate.mean;
-    let integral = run.run(&MeasureIntegrand::new(&leb, 1, f)).unwrap()[0].estimate.mean;
+    let mean = run.run(&MeasureIntegrand::new(&prob, 1, f)).unwrap()[0]
+        .estimate
+        .mean;
+    let integral = run.run(&MeasureIntegrand::new(&leb, 1, f)).unwrap()[0]
+        .estimate
+        .mean;
     // Same points: the integral is the mean times the volume 8, to rounding.
-    assert!((integral - 8.0 * mean).abs() < 1e-12, "{integral} vs 8 × {mean}");
+    assert!(
+        (integral - 8.0 * mean).abs() < 1e-12,
+        "{integral} vs 8 × {mean}"
+    );
     assert!((mean - 4.0).abs() < 1e-4, "{mean}");
 }
 
@@ -183,8 +197,14 @@ fn uniform_boxes_average_or_integrate() {
 fn bad_parameters_are_typed_errors() {
     use MeasureError as E;
     let cases: Vec<(Result<Gaussian, E>, &str)> = vec![
-        (Gaussian::new(&[], &[], Decomposition::Pca), "dimension is 0"),
-        (Gaussian::new(&[0.0; 2], &[1.0; 3], Decomposition::Pca), "has 3 values"),
+        (
+            Gaussian::new(&[], &[], Decomposition::Pca),
+            "dimension is 0",
+        ),
+        (
+            Gaussian::new(&[0.0; 2], &[1.0; 3], Decomposition::Pca),
+            "has 3 values",
+        ),
         (
             Gaussian::new(&[0.0; 2], &[1.0, 0.5, 0.4, 1.0], Decomposition::Pca),
             "not symmetric",

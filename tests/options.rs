@@ -65,7 +65,9 @@ fn european_exact_is_black_scholes() {
         }
     }
     // QMCPy's doctest prints 4.2115 for the defaults.
-    let exact = option(OptionKind::European, 3, OptionParams::default()).exact().unwrap();
+    let exact = option(OptionKind::European, 3, OptionParams::default())
+        .exact()
+        .unwrap();
     assert!((exact - 4.2115).abs() < 5e-5, "{exact}");
 }
 
@@ -120,7 +122,10 @@ fn pca_and_bridge_need_four_times_fewer_points_than_cholesky() {
                     .tolerance(1e-3, 0.0)
                     .run(&est)
                     .unwrap();
-                assert!((r.outputs[0].estimate - 1.7852).abs() < 2e-3, "{decomposition}: {r}");
+                assert!(
+                    (r.outputs[0].estimate - 1.7852).abs() < 2e-3,
+                    "{decomposition}: {r}"
+                );
                 r.samples_used
             })
             .sum::<u64>()
@@ -132,4 +137,140 @@ fn pca_and_bridge_need_four_times_fewer_points_than_cholesky() {
     );
     eprintln!("points to 1e-3: pca {pca}, bridge {bridge}, cholesky {cholesky}");
     assert!(4 * pca <= cholesky && 4 * bridge <= cholesky);
+}
+
+mod common;
+
+/// The command line prices with the library's numbers: the same estimate, bit for bit, and
+/// the exact values above.
+#[test]
+fn the_cli_prices_options_with_the_library() {
+    let v = common::json(&[
+        "integrate",
+        "--function",
+        "european",
+        "--dim",
+        "4",
+        "--abs-tol",
+        "1e-3",
+        "--json",
+    ]);
+    assert!((v["exact"].as_f64().unwrap() - BLACK_SCHOLES[0].6).abs() < 1e-12);
+    assert!(v["abs_error"].as_f64().unwrap() <= 1e-3);
+    let euro = option(OptionKind::European, 4, OptionParams::default());
+    let lib = Integrator::new(SamplerKind::Sobol, 4096)
+        .tolerance(1e-3, 0.0)
+        .run(&euro.integrand())
+        .unwrap();
+    assert_eq!(
+        v["estimate"].as_f64().unwrap().to_bits(),
+        lib.outputs[0].estimate.to_bits()
+    );
+    let v = common::json(&[
+        "integrate",
+        "--function",
+        "asian",
+        "--dim",
+        "52",
+        "--asian-mean",
+        "geometric",
+        "--asian-mean-quadrature-rule",
+        "right",
+        "--decomp-type",
+        "bridge",
+        "--samples",
+        "1024",
+        "--json",
+    ]);
+    assert!((v["exact"].as_f64().unwrap() - GEOMETRIC_ASIAN_52).abs() < 1e-12);
+    // Without a closed form, no exact value.
+    let v = common::json(&[
+        "integrate",
+        "--function",
+        "lookback",
+        "--dim",
+        "8",
+        "--samples",
+        "1024",
+        "--json",
+    ]);
+    assert!(v["exact"].is_null() && v["estimate"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn option_flags_that_do_not_apply_are_refused_in_one_line() {
+    for (args, want) in [
+        (
+            &[
+                "integrate",
+                "--function",
+                "european",
+                "--barrier-price",
+                "40",
+            ][..],
+            "--barrier-price applies to barrier options",
+        ),
+        (
+            &["integrate", "--function", "keister", "--volatility", "0.3"][..],
+            "--volatility applies to options",
+        ),
+        (
+            &["integrate", "--function", "asian", "--a", "2"][..],
+            "--a applies to test functions",
+        ),
+        (
+            &["integrate", "--function", "digital", "--volatility", "-1"][..],
+            "--volatility: the volatility = -1",
+        ),
+        (
+            &["integrate", "--function", "barrier", "--scramble", "none"][..],
+            "--scramble: barrier maps x to Φ⁻¹(x)",
+        ),
+        (
+            &["integrate", "--function", "european", "--dim", "5000"][..],
+            "--dim: dimension 5000 is above the 1024",
+        ),
+        (
+            &["integrate", "--function", "asian", "--decomp-type", "svd"][..],
+            "expected one of pca, cholesky, bridge",
+        ),
+    ] {
+        let line = common::one_line_error(args);
+        assert!(line.contains(want), "{line:?} should say {want:?}");
+    }
+}
+
+/// The geometric Asian option as a control variate for the arithmetic one (right rule,
+/// d = 64): the controlled estimate agrees with a plain run to ±1e-3 and its variance is
+/// cut by over 10× (the two payoffs are correlated above 0.99).
+#[test]
+fn the_geometric_asian_controls_the_arithmetic_one() {
+    use mcint::estimate::ControlVariate;
+    let params = OptionParams {
+        asian_mean_quadrature_rule: QuadratureRule::Right,
+        ..OptionParams::default()
+    };
+    let asian = option(OptionKind::Asian, 64, params);
+    let (est, geometric) = asian.geometric_control().unwrap();
+    let r = Integrator::new(SamplerKind::Sobol, 1024)
+        .seed(3)
+        .run(&est)
+        .unwrap();
+    let cv = ControlVariate::from_units(&r[0].units, &r[1].units, &r[2].units, geometric).unwrap();
+    assert!(cv.variance_reduction > 10.0, "{cv:?}");
+    let plain = Integrator::new(SamplerKind::Sobol, 1)
+        .seed(4)
+        .tolerance(1e-3, 0.0)
+        .run(&asian.integrand())
+        .unwrap();
+    let diff = (cv.estimate.mean - plain.outputs[0].estimate).abs();
+    assert!(
+        diff < 1e-3 + 4.0 * cv.estimate.std_error,
+        "{cv:?} vs {plain}"
+    );
+    assert!(
+        option(OptionKind::European, 4, params)
+            .geometric_control()
+            .is_none()
+    );
 }

@@ -1,13 +1,14 @@
-//! `mcint integrate`: a test function over the unit cube.
+//! `mcint integrate`: a test function over the unit cube, or an option's price.
 
 use super::CliResult;
 use super::adaptive::{AdaptiveArgs, Run};
 use super::args::{EstimateArgs, FunctionArgs};
 use super::lattice::PeriodizeArg;
+use super::option::{Integrand, OptionArgs};
 use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
 use mcint::estimate::Configure;
-use mcint::estimate::{BoxDomain, FnIntegrand, ImportanceSampled, NonFinitePolicy};
+use mcint::estimate::{BoxDomain, ImportanceSampled, NonFinitePolicy, PointEstimator};
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
 use std::path::PathBuf;
@@ -16,11 +17,14 @@ use std::time::Instant;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// oscillatory, product-peak, corner-peak, gaussian, continuous, discontinuous, keister or
-    /// ridge.
+    /// ridge; or an option priced under geometric Brownian motion on D monitoring times
+    /// (`--dim D`): european, asian, barrier, lookback or digital.
     #[arg(long, value_name = "NAME")]
-    function: Family,
+    function: Integrand,
     #[command(flatten)]
     params: FunctionArgs,
+    #[command(flatten)]
+    option: OptionArgs,
     #[command(flatten)]
     estimate: EstimateArgs<4096>,
     /// Report NaN/infinite values instead of stopping at them: plain runs leave them out of the
@@ -38,12 +42,78 @@ pub struct Args {
     periodize: PeriodizeArg,
 }
 
+/// What the shared part of a run needs to know of its integrand.
+struct Problem {
+    dim: usize,
+    exact: Option<f64>,
+    /// `Φ⁻¹` of a coordinate: −∞ at the origin, where unscrambled sequences start.
+    infinite_at_origin: bool,
+    /// An indicator or a jump: the `net` criterion's bound does not hold.
+    discontinuous: bool,
+    /// What `--state-out` records (test functions only).
+    state: Option<IntegralProblem>,
+}
+
 pub fn run(args: Args, given: &[String]) -> CliResult {
     let start = Instant::now();
-    let f = args.params.function(args.function)?;
+    args.option.refuse_unused(args.function, given)?;
+    let family = match args.function {
+        Integrand::Test(family) => family,
+        Integrand::Option(kind) => {
+            for (id, flag) in [("a", "--a"), ("u", "--u")] {
+                if given.iter().any(|g| g == id) {
+                    return Err(format!(
+                        "{flag} applies to test functions, not to --function {kind}; leave it out"
+                    )
+                    .into());
+                }
+            }
+            if args.state_out.is_some() {
+                return Err(format!("--state-out: a state file records a test function, not --function {kind}; leave --state-out out").into());
+            }
+            let option = args.option.option(kind, args.params.dim)?;
+            let problem = Problem {
+                dim: args.params.dim,
+                exact: option.exact(),
+                infinite_at_origin: true,
+                discontinuous: option.discontinuous(),
+                state: None,
+            };
+            return integrate(&option.integrand(), problem, &args, given, start);
+        }
+    };
+    let f = args.params.function(family)?;
+    let cube = BoxDomain::unit(f.dim())?;
+    let est = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f.eval(x), 1, &cube);
+    let problem = Problem {
+        dim: f.dim(),
+        exact: f.exact(),
+        infinite_at_origin: family.infinite_at_origin(),
+        discontinuous: family == Family::Discontinuous,
+        state: Some(IntegralProblem {
+            function: family.to_string(),
+            dim: f.dim(),
+            a: f.a().to_vec(),
+            u: f.u().to_vec(),
+            sampler: args.estimate.design.sampler,
+            scramble: args.estimate.design.scramble(),
+        }),
+    };
+    integrate(&est, problem, &args, given, start)
+}
+
+/// `est` by the method, design and stopping rule `args` ask for, printed.
+fn integrate(
+    est: &impl PointEstimator,
+    problem: Problem,
+    args: &Args,
+    given: &[String],
+    start: Instant,
+) -> CliResult {
     if let Some(path) = &args.state_out {
         super::output::check_distinct(&[("--state-out", path)])?;
     }
+    let exact = problem.exact;
     if let Some(method) = args.adaptive.method(given)? {
         let run = Run {
             method,
@@ -51,32 +121,29 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             tolerance: &args.tolerance,
             seed: args.estimate.design.seed,
             count_nonfinite: args.count_nonfinite,
-            exact: f.exact(),
+            exact,
             json: args.estimate.output.json,
         };
-        return run.run(&FnIntegrand::new(f.dim(), |x: &[f64]| f.eval(x)), start);
+        return run.run(est, start);
     }
-    let cube = BoxDomain::unit(f.dim())?;
-    let est = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f.eval(x), 1, &cube);
     let mut integrator = args.estimate.integrator()?;
-    if args.function.infinite_at_origin() && !integrator.design().info(1).randomized() {
-        return Err("--scramble: keister maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton, shift for lattice)".into());
+    if problem.infinite_at_origin && !integrator.design().info(1).randomized() {
+        return Err(format!("--scramble: {} maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton, shift for lattice)", args.function).into());
     }
     if args.count_nonfinite {
         integrator = integrator.nonfinite(NonFinitePolicy::Drop);
     }
-    let exact = f.exact();
     let design = &args.estimate.design;
     if let Some(run) = args.tolerance.run(
         integrator.clone(),
-        f.dim(),
+        problem.dim,
         given,
-        args.function == Family::Discontinuous,
+        problem.discontinuous,
     )? {
         if args.state_out.is_some() {
             return Err("--state-out: a run to a tolerance has no mergeable state (its steps depend on the data); leave --state-out out or give --samples".into());
         }
-        let r = args.periodize.apply(&est, |e| run.run(e))?;
+        let r = args.periodize.apply(est, |e| run.run(e))?;
         let report = Report::new(
             &r.outputs[0].integral,
             design.sampler.name(),
@@ -84,28 +151,17 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             exact,
             super::seconds(start),
         );
-        return Ok(StoppedReport::new(
-            &r,
-            &args.tolerance,
-            args.function == Family::Discontinuous,
-            report,
-        )
-        .print(args.estimate.output.json)?);
+        return Ok(
+            StoppedReport::new(&r, &args.tolerance, problem.discontinuous, report)
+                .print(args.estimate.output.json)?,
+        );
     }
     if args.state_out.is_some() && (design.lattice.given() || args.periodize.periodize.is_some()) {
         return Err("--state-out: a state file records the sampler and its scramble only, not --generating-vector, --lattice-order or --periodize; leave them out or leave --state-out out".into());
     }
-    let r = args.periodize.apply(&est, |e| integrator.run(e))?.remove(0);
-    if let Some(path) = &args.state_out {
-        let problem = IntegralProblem {
-            function: args.function.to_string(),
-            dim: f.dim(),
-            a: f.a().to_vec(),
-            u: f.u().to_vec(),
-            sampler: design.sampler,
-            scramble: design.scramble(),
-        };
-        IntegralState::new(problem, design.seed, exact, &r)
+    let r = args.periodize.apply(est, |e| integrator.run(e))?.remove(0);
+    if let (Some(path), Some(state)) = (&args.state_out, problem.state) {
+        IntegralState::new(state, design.seed, exact, &r)
             .write(path)
             .map_err(|e| format!("--state-out: {e}"))?;
     }

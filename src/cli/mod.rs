@@ -12,6 +12,7 @@ mod integrate;
 mod irradiance;
 mod lattice;
 mod merge;
+mod option;
 mod output;
 mod pi;
 mod points;
@@ -51,7 +52,8 @@ enum Command {
     Discrepancy(discrepancy::Args),
     /// Estimate π from the fraction of points of the unit square inside the quarter circle.
     Pi(pi::Args),
-    /// Integrate a test function with a closed-form answer over the unit cube.
+    /// Integrate a test function with a closed-form answer over the unit cube, or price an
+    /// option under geometric Brownian motion.
     Integrate(integrate::Args),
     /// Irradiance E(p, n) = ∫ L cos θ dω from one light, by a sampling strategy.
     Irradiance(irradiance::Args),

@@ -131,7 +131,7 @@ impl BrownianMotion {
         for k in 0..d {
             z.fill(0.0);
             z[k] = 1.0;
-            self.from_normals(&z, &mut w);
+            self.map_normals(&z, &mut w);
             for (row, (&w, t)) in w.iter().zip(&self.times).enumerate() {
                 a[row * d + k] = w - self.drift * t;
             }
@@ -141,9 +141,9 @@ impl BrownianMotion {
 
     /// The path from standard normals `z` into `w`.
     #[inline]
-    pub(super) fn from_normals(&self, z: &[f64], w: &mut [f64]) {
+    pub(super) fn map_normals(&self, z: &[f64], w: &mut [f64]) {
         match &self.construction {
-            Construction::Factor(g) => return g.from_normals(z, w),
+            Construction::Factor(g) => return g.map_normals(z, w),
             Construction::Walk(sd) => {
                 let mut sum = 0.0;
                 for ((w, sd), z) in w.iter_mut().zip(sd).zip(z) {
@@ -218,7 +218,7 @@ impl Measure for BrownianMotion {
         for (z, &u) in z.iter_mut().zip(u) {
             *z = normal_quantile(u);
         }
-        self.from_normals(z, t);
+        self.map_normals(z, t);
         1.0
     }
 }

@@ -49,9 +49,7 @@ pub enum MeasureError {
         hi: f64,
     },
     /// The covariance is not symmetric.
-    #[error(
-        "the covariance is not symmetric: entry ({i}, {j}) = {a} but ({j}, {i}) = {b}"
-    )]
+    #[error("the covariance is not symmetric: entry ({i}, {j}) = {a} but ({j}, {i}) = {b}")]
     NotSymmetric {
         /// Row.
         i: usize,

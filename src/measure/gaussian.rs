@@ -28,7 +28,7 @@ Decomposition, "decomposition" {
 ///
 /// # Example
 /// ```
-/// use mcint::estimate::Integrator;
+/// use mcint::estimate::{Configure, Integrator};
 /// use mcint::measure::{Decomposition, Gaussian, MeasureIntegrand};
 /// use mcint::sampler::SamplerKind;
 ///
@@ -141,7 +141,7 @@ impl Gaussian {
     /// `μ + A z` into `t`, from standard normals `z`. A Cholesky factor's upper triangle
     /// (zero) is skipped.
     #[inline]
-    pub(super) fn from_normals(&self, z: &[f64], t: &mut [f64]) {
+    pub(super) fn map_normals(&self, z: &[f64], t: &mut [f64]) {
         let d = self.mean.len();
         let lower = self.decomposition == Decomposition::Cholesky;
         for (i, (t, mu)) in t.iter_mut().zip(&self.mean).enumerate() {
@@ -200,7 +200,7 @@ impl Measure for Gaussian {
         for (z, &u) in z.iter_mut().zip(u) {
             *z = normal_quantile(u);
         }
-        self.from_normals(z, t);
+        self.map_normals(z, t);
         1.0
     }
 }

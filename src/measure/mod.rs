@@ -142,7 +142,10 @@ fn check_dim(d: usize, matrices: u64) -> Result<(), MeasureError> {
         return Err(MeasureError::ZeroDimension);
     }
     if d > MAX_DIM {
-        return Err(MeasureError::DimensionTooLarge { dim: d, max: MAX_DIM });
+        return Err(MeasureError::DimensionTooLarge {
+            dim: d,
+            max: MAX_DIM,
+        });
     }
     let bytes = crate::memory::times(matrices * (d * d) as u64, 8);
     crate::memory::check("a measure's matrices", bytes)

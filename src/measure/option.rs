@@ -187,6 +187,12 @@ impl FinancialOption {
         &self.params
     }
 
+    /// Whether the payoff jumps (barrier and digital options): the `net` criterion's bound,
+    /// which assumes smooth integrands, does not hold for it.
+    pub fn discontinuous(&self) -> bool {
+        matches!(self.kind, OptionKind::Barrier | OptionKind::Digital)
+    }
+
     /// The price path's measure.
     pub fn measure(&self) -> &GeometricBrownianMotion {
         &self.gbm
@@ -298,11 +304,30 @@ impl FinancialOption {
         })
     }
 
-    /// An arithmetic Asian option with its geometric twin as a control variate: outputs
-    /// `(arithmetic payoff, geometric payoff)` on the same path, and the geometric option's
-    /// exact price (right rule only: the trapezoidal geometric mean has no closed form here).
-    /// Use them with a control-variate fit of the two outputs; the two are correlated above
-    /// 0.99 at the defaults. `None` unless this is an Asian option with the right rule.
+    /// An arithmetic Asian option with its geometric twin as a control variate: a point
+    /// estimator of the three outputs `(arithmetic payoff, geometric payoff, their sum)` on
+    /// the same path, and the geometric option's exact price. The three outputs are what
+    /// [`ControlVariate::from_units`](crate::estimate::ControlVariate::from_units) fits
+    /// `β` from (`Cov(f, g)` from the variances of `f`, `g` and `f + g`). Right rule only:
+    /// the trapezoidal geometric mean has no closed form here; `None` for any other option.
+    ///
+    /// # Example
+    /// ```
+    /// use mcint::estimate::{ControlVariate, Integrator};
+    /// use mcint::measure::{FinancialOption, OptionKind, OptionParams, QuadratureRule};
+    /// use mcint::sampler::SamplerKind;
+    ///
+    /// let params = OptionParams {
+    ///     asian_mean_quadrature_rule: QuadratureRule::Right,
+    ///     ..OptionParams::default()
+    /// };
+    /// let asian = FinancialOption::new(OptionKind::Asian, 16, params).unwrap();
+    /// let (est, geometric) = asian.geometric_control().unwrap();
+    /// let r = Integrator::new(SamplerKind::Sobol, 1024).run(&est).unwrap();
+    /// let cv = ControlVariate::from_units(&r[0].units, &r[1].units, &r[2].units, geometric)
+    ///     .unwrap();
+    /// assert!(cv.variance_reduction > 10.0);
+    /// ```
     pub fn geometric_control(&self) -> Option<(impl PointEstimator + '_, f64)> {
         if self.kind != OptionKind::Asian
             || self.params.asian_mean_quadrature_rule != QuadratureRule::Right
@@ -312,10 +337,10 @@ impl FinancialOption {
         let mut geometric = self.clone();
         geometric.params.asian_mean = AsianMean::Geometric;
         let exact = geometric.exact()?;
-        let est = MeasureIntegrand::new(&self.gbm, 2, |s: &[f64], out: &mut [f64]| {
-            for (out, mean) in out.iter_mut().zip([AsianMean::Arithmetic, AsianMean::Geometric]) {
-                *out = self.discount * self.vanilla(self.asian_mean(s, mean));
-            }
+        let est = MeasureIntegrand::new(&self.gbm, 3, |s: &[f64], out: &mut [f64]| {
+            let a = self.discount * self.vanilla(self.asian_mean(s, AsianMean::Arithmetic));
+            let g = self.discount * self.vanilla(self.asian_mean(s, AsianMean::Geometric));
+            out.copy_from_slice(&[a, g, a + g]);
         });
         Some((est, exact))
     }

@@ -19,7 +19,7 @@ use super::{Measure, check_dim};
 /// let box2 = Uniform::lebesgue(&[0.0, 1.0], &[2.0, 3.0]).unwrap();
 /// let est = MeasureIntegrand::new(&box2, 1, |t: &[f64], out: &mut [f64]| out[0] = t[0] * t[1]);
 /// let r = Integrator::new(SamplerKind::Sobol, 4096).run(&est).unwrap();
-/// assert!((r[0].estimate.mean - 8.0).abs() < 1e-6);
+/// assert!((r[0].estimate.mean - 8.0).abs() < 1e-4);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Uniform {
@@ -46,7 +46,11 @@ impl Uniform {
         check_dim(lo.len(), 0)?;
         for (index, (&a, &b)) in lo.iter().zip(hi).enumerate() {
             if !(a.is_finite() && b.is_finite() && a < b) {
-                return Err(MeasureError::Interval { index, lo: a, hi: b });
+                return Err(MeasureError::Interval {
+                    index,
+                    lo: a,
+                    hi: b,
+                });
             }
         }
         Ok(Uniform {

@@ -78,6 +78,7 @@ fn european_exact_is_black_scholes() {
 fn european_runs_meet_the_tolerance_in_99_of_100_seeds() {
     let euro = option(OptionKind::European, 4, OptionParams::default());
     let met = runs_meeting(&euro, euro.exact().unwrap(), 100);
+    eprintln!("European: {met} of 100 seeds within 1e-3");
     assert!(met >= 99, "{met} of 100");
 }
 
@@ -97,6 +98,7 @@ fn geometric_asian_right_rule_has_its_closed_form() {
     assert!((exact - want).abs() < 1e-12, "{exact} vs {want}");
     let seeds = 20;
     let met = runs_meeting(&asian, exact, seeds);
+    eprintln!("geometric Asian: {met} of {seeds} seeds within 1e-3");
     assert!(met >= seeds - 1, "{met} of {seeds}");
 }
 

@@ -43,7 +43,8 @@ pub(super) fn run(
         let remaining = cx.max_samples - r.samples_used;
         let wanted = integrals
             .iter()
-            .map(|i| wanted(i, z, cx.tolerance))
+            .enumerate()
+            .map(|(j, i)| wanted(i, z, cx.tolerance(j)))
             .fold(2, u64::max);
         if r.met() || remaining < 2 {
             return Ok(r);

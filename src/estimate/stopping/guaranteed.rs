@@ -134,11 +134,12 @@ pub(super) fn run(
         .iter()
         .map(|i| INFLATE * i.units.variance().unwrap_or(0.0).sqrt())
         .collect();
-    let relative = cx.tolerance.rel > 0.0;
+    let relative = (0..k).any(|j| cx.tolerance(j).rel > 0.0);
     // ε per output: the tolerance at the pilot's mean to start with.
     let mut eps: Vec<f64> = pilot
         .iter()
-        .map(|i| cx.tolerance.at(i.estimate.mean))
+        .enumerate()
+        .map(|(j, i)| cx.tolerance(j).at(i.estimate.mean))
         .collect();
     let mut start = PILOT;
     for step in 1.. {
@@ -170,14 +171,15 @@ pub(super) fn run(
         let outputs: Vec<_> = integrals
             .iter()
             .zip(&sigma_up)
-            .map(|(i, &s)| cx.bound(i.clone(), bounds.half_width(n, alpha, s)))
+            .enumerate()
+            .map(|(j, (i, &s))| cx.bound(j, i.clone(), bounds.half_width(n, alpha, s)))
             .collect();
         // The next ε: the tolerance at the end of the interval nearest zero, at most half the
         // last ε so that the loop ends.
-        for (e, o) in eps.iter_mut().zip(&outputs) {
+        for (j, (e, o)) in eps.iter_mut().zip(&outputs).enumerate() {
             let nearest = (o.integral.estimate.mean.abs() - o.half_width).max(0.0);
             *e = cx
-                .tolerance
+                .tolerance(j)
                 .at(nearest)
                 .min(0.5 * *e)
                 .max(f64::MIN_POSITIVE);

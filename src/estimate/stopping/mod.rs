@@ -278,6 +278,16 @@ pub enum StoppingError {
         #[source]
         source: crate::memory::MemoryError,
     },
+    /// Per-output tolerances of another number than the outputs.
+    #[error(
+        "{given} per-output tolerances for an estimator of {outputs} outputs; give one per output"
+    )]
+    Tolerances {
+        /// The tolerances given.
+        given: usize,
+        /// The estimator's outputs.
+        outputs: usize,
+    },
     /// The `net` criterion cannot leave non-finite values out (the net needs every point).
     #[error("the net criterion needs every value finite; it cannot count non-finite ones")]
     NonFiniteCount,
@@ -333,6 +343,8 @@ impl Tolerance {
 pub struct ToleranceRun {
     integrator: Integrator,
     tolerance: Tolerance,
+    /// One tolerance per output, where set ([`ToleranceRun::tolerances`]).
+    per_output: Vec<Tolerance>,
     criterion: Option<Criterion>,
 }
 
@@ -350,6 +362,7 @@ impl Integrator {
         ToleranceRun {
             integrator: self,
             tolerance: Tolerance { abs, rel },
+            per_output: Vec::new(),
             criterion: None,
         }
     }
@@ -371,6 +384,45 @@ impl ToleranceRun {
     #[must_use]
     pub fn criterion(mut self, criterion: Criterion) -> Self {
         self.criterion = Some(criterion);
+        self
+    }
+
+    /// One tolerance `max(absⱼ, relⱼ·|μⱼ|)` per output `j`, in place of the one given to
+    /// [`Integrator::tolerance`]: the run stops when every output meets its own, and each
+    /// output's [`Bounded`] says whether it did. Outputs of very different sizes (1 and
+    /// 10⁶⁰, say) each get a tolerance of their own scale.
+    ///
+    /// # Example
+    /// ```
+    /// use mcint::estimate::{Integrator, PointEstimator, BadSample};
+    /// use mcint::sampler::SamplerKind;
+    ///
+    /// // x² and 10⁶⁰·x over [0, 1): to ±1e-6, and to 1e-6 relative.
+    /// struct Two;
+    /// impl PointEstimator for Two {
+    ///     fn dim(&self) -> usize { 1 }
+    ///     fn outputs(&self) -> usize { 2 }
+    ///     fn scratch_len(&self) -> usize { 0 }
+    ///     fn eval(&self, u: &[f64], _: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
+    ///         out.copy_from_slice(&[u[0] * u[0], 1e60 * u[0]]);
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let r = Integrator::new(SamplerKind::Sobol, 1)
+    ///     .tolerance(1e-6, 0.0)
+    ///     .tolerances(&[(1e-6, 0.0), (0.0, 1e-6)])
+    ///     .run(&Two)?;
+    /// assert!(r.outputs.iter().all(|o| o.met));
+    /// assert!((r.outputs[0].estimate - 1.0 / 3.0).abs() <= 1e-6);
+    /// assert!((r.outputs[1].estimate / 0.5e60 - 1.0).abs() <= 1e-6);
+    /// # Ok::<(), mcint::estimate::IntegrateError>(())
+    /// ```
+    #[must_use]
+    pub fn tolerances(mut self, tolerances: &[(f64, f64)]) -> Self {
+        self.per_output = tolerances
+            .iter()
+            .map(|&(abs, rel)| Tolerance { abs, rel })
+            .collect();
         self
     }
 
@@ -405,9 +457,17 @@ impl ToleranceRun {
         if outputs == 0 {
             return Err(IntegrateError::NoOutputs);
         }
-        let Tolerance { abs, rel } = self.tolerance;
-        if !valid_tolerance(abs, rel) {
-            return Err(StoppingError::Tolerance { abs, rel }.into());
+        if !self.per_output.is_empty() && self.per_output.len() != outputs {
+            return Err(StoppingError::Tolerances {
+                given: self.per_output.len(),
+                outputs,
+            }
+            .into());
+        }
+        for &Tolerance { abs, rel } in std::iter::once(&self.tolerance).chain(&self.per_output) {
+            if !valid_tolerance(abs, rel) {
+                return Err(StoppingError::Tolerance { abs, rel }.into());
+            }
         }
         let confidence = self.options().confidence;
         if !(confidence > 0.0 && confidence < 1.0) {
@@ -473,6 +533,7 @@ impl ToleranceRun {
         let context = Context {
             integrator: &self.integrator,
             tolerance: self.tolerance,
+            per_output: &self.per_output,
             max_samples,
             alpha: self.alpha(),
         };
@@ -513,6 +574,8 @@ impl ToleranceRun {
 struct Context<'a> {
     integrator: &'a Integrator,
     tolerance: Tolerance,
+    /// Per-output tolerances in place of `tolerance`, where set.
+    per_output: &'a [Tolerance],
     max_samples: u64,
     alpha: f64,
 }
@@ -548,20 +611,27 @@ impl Context<'_> {
         )
     }
 
-    /// Each integral's interval at the run's confidence, judged against the tolerance.
+    /// Output `j`'s tolerance.
+    fn tolerance(&self, j: usize) -> Tolerance {
+        self.per_output.get(j).copied().unwrap_or(self.tolerance)
+    }
+
+    /// Each integral's interval at the run's confidence, judged against its tolerance.
     fn interval_bounds(&self, integrals: &[Integral]) -> Vec<Bounded> {
         integrals
             .iter()
-            .map(|i| {
+            .enumerate()
+            .map(|(j, i)| {
                 let (low, high) = i.estimate.interval(1.0 - self.alpha);
-                self.bound(i.clone(), 0.5 * (high - low))
+                self.bound(j, i.clone(), 0.5 * (high - low))
             })
             .collect()
     }
 
-    /// `integral` with the half-width `half_width` judged against the tolerance.
-    fn bound(&self, integral: Integral, half_width: f64) -> Bounded {
-        let (estimate, tolerance, met) = self.tolerance.judge(integral.estimate.mean, half_width);
+    /// Output `j`'s `integral` with the half-width `half_width` judged against its tolerance.
+    fn bound(&self, j: usize, integral: Integral, half_width: f64) -> Bounded {
+        let (estimate, tolerance, met) =
+            self.tolerance(j).judge(integral.estimate.mean, half_width);
         Bounded {
             estimate,
             half_width,

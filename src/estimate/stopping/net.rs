@@ -248,9 +248,10 @@ pub(super) fn run(
         let outputs = walsh
             .iter()
             .zip(&sums)
-            .map(|(w, &s)| {
+            .enumerate()
+            .map(|(j, (w, &s))| {
                 let integral = Integral::from_units(s, Unit::Deterministic, end, 1, 0);
-                cx.bound(integral, w.bound())
+                cx.bound(j, integral, w.bound())
             })
             .collect();
         r.record(outputs, end, false);

@@ -111,7 +111,7 @@ fn the_gaussian_closed_form_is_exact_to_an_ulp() {
     );
 }
 
-/// Small `a` keeps the exact value's digits or claims none: the continuous family's closed form
+/// Small `a` keeps the exact value's digits: the continuous family's closed form
 /// once cancelled to 1.000178 at a = 10⁻¹² (true 1 − a/4 to first order at u = ½) and to 0 at
 /// 10⁻¹⁰⁰, the corner peak's inclusion–exclusion gave 1.1·10⁸ at 10⁻¹², and the Gaussian's was
 /// infinite at 10⁻³¹⁰ although the integral is 1.
@@ -132,8 +132,11 @@ fn small_parameters_keep_the_exact_values_digits() {
             "{a}: {e}"
         );
     }
+    // The corner peak's sum cancels there, so its exact value comes from the quadrature of
+    // its Laplace transform: (1 + s)^−3 = 1 − 3s + 6s² − …, E[x + y] = 1, E[(x + y)²] = 7/6.
     for a in [1e-12, 1e-8, 1e-5] {
-        assert_eq!(exact(Family::CornerPeak, a), None, "{a}");
+        let e = exact(Family::CornerPeak, a).unwrap();
+        assert!((e - (1.0 - 3.0 * a + 7.0 * a * a)).abs() < 1e-13, "{a}: {e}");
     }
     // Where it is well conditioned it is kept: ∫∫ (1 + x + y)^{−3} = 1/6 for a = 1.
     assert!((exact(Family::CornerPeak, 1.0).unwrap() - 1.0 / 6.0).abs() < 1e-15);

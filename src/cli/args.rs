@@ -5,6 +5,7 @@ use mcint::adaptive::AdaptiveMethod;
 use mcint::estimate::Configure;
 use mcint::estimate::Integrator;
 use mcint::experiment::functions::{Family, FunctionError, TestFunction};
+use mcint::experiment::genz::{GenzError, qmcpy_genz};
 use mcint::sampler::{AnySampler, Design, SamplerKind, Scramble};
 use std::error::Error;
 use std::sync::Arc;
@@ -132,11 +133,28 @@ pub struct FunctionArgs {
         value_name = "U"
     )]
     pub u: Vec<f64>,
+    /// Test functions: QMCPy's Genz variant (oscillatory and corner-peak) with its coefficient
+    /// kind 1, 2 or 3 (c_k = (k − ½)/d, 1/k², 10^(−8k/d)), renormalised as QMCPy does, in place
+    /// of --a and --u.
+    #[arg(long, value_name = "1|2|3")]
+    pub kind_coeff: Option<u8>,
 }
 
 impl FunctionArgs {
     /// The test function of `family` with these parameters; errors name the flag.
     pub fn function(&self, family: Family) -> Result<TestFunction, String> {
+        if let Some(kind) = self.kind_coeff {
+            if !self.a.is_empty() || !self.u.is_empty() {
+                return Err("--kind-coeff sets the coefficients (QMCPy's Genz variant); leave --a and --u out".to_owned());
+            }
+            return qmcpy_genz(family, self.dim, kind).map_err(|e| {
+                let flag = match e {
+                    GenzError::Function(_) => "--dim",
+                    _ => "--kind-coeff",
+                };
+                format!("{flag}: {e}")
+            });
+        }
         TestFunction::new(family, self.dim, &self.a, &self.u).map_err(|e| {
             let flag = match e {
                 FunctionError::ZeroDimension | FunctionError::DimensionTooLarge { .. } => "--dim",

@@ -60,7 +60,7 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
     let family = match args.function {
         Integrand::Test(family) => family,
         Integrand::Option(kind) => {
-            for (id, flag) in [("a", "--a"), ("u", "--u")] {
+            for (id, flag) in [("a", "--a"), ("u", "--u"), ("kind_coeff", "--kind-coeff")] {
                 if given.iter().any(|g| g == id) {
                     return Err(format!(
                         "{flag} applies to test functions, not to --function {kind}; leave it out"

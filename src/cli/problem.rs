@@ -31,7 +31,7 @@ pub struct ProblemArgs {
 }
 
 /// The options of the test functions (clap's argument ids).
-const FUNCTION_FLAGS: [&str; 3] = ["dim", "a", "u"];
+const FUNCTION_FLAGS: [&str; 4] = ["dim", "a", "u", "kind_coeff"];
 
 impl ProblemArgs {
     /// The problem these options describe. `given` holds the options given on the command line:

@@ -377,8 +377,10 @@ impl TestFunction {
         }
     }
 
-    /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions or
-    /// with small `a`, where its `2^d`-term alternating sum loses its precision.
+    /// The exact integral over `[0, 1]^d`. The corner peak's `2^d`-term alternating sum is
+    /// used up to 20 dimensions where it keeps its precision; elsewhere (small `a`, more
+    /// dimensions) a 1-D quadrature of its Laplace transform, up to 1000 dimensions
+    /// (`None` above).
     pub fn exact(&self) -> Option<f64> {
         let (a, u) = (&self.a, &self.u);
         let d = self.dim();
@@ -400,7 +402,7 @@ impl TestFunction {
             Family::ProductPeak => per(&|a, u| a * ((a * (1.0 - u)).atan() + (a * u).atan())),
             Family::CornerPeak => {
                 if d > 20 {
-                    return None;
+                    return super::genz::corner_peak_by_quadrature(a);
                 }
                 let (mut sum, mut size) = (0.0, 0.0);
                 for s in 0u32..1 << d {
@@ -410,10 +412,10 @@ impl TestFunction {
                     size += 1.0 / (1.0 + sub);
                 }
                 // Inclusion–exclusion cancels: terms of size `size` sum to `sum`. Where the
-                // rounding left in the sum could reach 10⁻¹² of it (small `a`), no exact value
-                // is claimed rather than a wrong one.
+                // rounding left in the sum could reach 10⁻¹² of it (small `a`), the quadrature
+                // is used instead.
                 if size * f64::EPSILON * (2 * d) as f64 > 1e-12 * sum.abs() {
-                    return None;
+                    return super::genz::corner_peak_by_quadrature(a);
                 }
                 let factorial: f64 = (1..=d).map(|k| k as f64).product();
                 sum / (factorial * a.iter().product::<f64>())

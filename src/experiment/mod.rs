@@ -1,7 +1,8 @@
 //! The problems the toolkit is demonstrated on, each with an exact answer, and the studies that
 //! compare designs on them.
 //!
-//! Problems: [`pi`], the test functions of [`functions`] (Genz, Keister), the 8-D Gaussian
+//! Problems: [`pi`], the test functions of [`functions`] (Genz, Keister) and QMCPy's
+//! [`genz`] variant, the 8-D Gaussian
 //! [`peak`], the [`edge`] scene's pixels, [`irradiance`] from one light, the built-in
 //! [`scenes`] (the reference Cornell box among them), all selectable by name through
 //! [`problem`]. Studies: [`convergence`] (RMSE against N with fitted slopes) and [`variance`]
@@ -11,6 +12,7 @@
 pub mod convergence;
 pub mod edge;
 pub mod functions;
+pub mod genz;
 pub mod irradiance;
 pub mod peak;
 pub mod pi;

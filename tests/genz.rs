@@ -1,0 +1,65 @@
+//! QMCPy's Genz variant: its doctest's averages, exact values in closed form, and the corner
+//! peak's exact value where the inclusion–exclusion sum gives none.
+#![cfg(feature = "experiment")]
+
+use mcint::estimate::{Configure, FnIntegrand, Integrator};
+use mcint::experiment::functions::Family;
+use mcint::experiment::genz::qmcpy_genz;
+use mcint::sampler::SamplerKind;
+
+/// `Genz(DigitalNetB2(2, seed=7), kind_func, kind_coeff)` averaged over 2^14 points, as
+/// QMCPy's doctest prints them (3 decimals), and the exact values by a direct Python
+/// evaluation of the closed forms (`cmath`: `Re Π (e^{ic}−1)/(ic)`; the corner peak's
+/// four-term inclusion–exclusion sum).
+const QMCPY_DOCTEST: [(Family, u8, f64, f64); 6] = [
+    (Family::Oscillatory, 1, -0.351, -0.3505281658600824),
+    (Family::Oscillatory, 2, -0.329, -0.3285039038989824),
+    (Family::Oscillatory, 3, -0.217, -0.2172900908068298),
+    (Family::CornerPeak, 1, 0.713, 0.7133126934984565),
+    (Family::CornerPeak, 2, 0.714, 0.7142857142857172),
+    (Family::CornerPeak, 3, 0.720, 0.7199964007398577),
+];
+
+#[test]
+fn exact_values_match_qmcpys_doctest() {
+    for (family, kind, printed, python) in QMCPY_DOCTEST {
+        let exact = qmcpy_genz(family, 2, kind).unwrap().exact().unwrap();
+        // The doctest's 2^14-point averages, rounded to 3 decimals.
+        assert!((exact - printed).abs() < 6e-4, "{family} {kind}: {exact}");
+        // The Python sum for the corner peak with kind 3 cancels to about 1e-11.
+        assert!(
+            (exact - python).abs() < 1e-10,
+            "{family} {kind}: {exact} vs {python}"
+        );
+    }
+}
+
+/// At d = 30 (past the inclusion–exclusion sum's 20 dimensions) every kind has an exact
+/// value, and runs to ±1e-6 (Sobol, net) land within 1e-6 of it.
+#[test]
+fn runs_to_a_tolerance_meet_the_exact_values() {
+    for family in [Family::Oscillatory, Family::CornerPeak] {
+        for kind in 1..=3 {
+            let f = qmcpy_genz(family, 30, kind).unwrap();
+            let exact = f.exact().expect("an exact value at d = 30");
+            let est = FnIntegrand::new(30, |x: &[f64]| f.eval(x));
+            let r = Integrator::new(SamplerKind::Sobol, 1)
+                .seed(u64::from(kind))
+                .tolerance(1e-6, 0.0)
+                .run(&est)
+                .unwrap();
+            let err = (r.outputs[0].estimate - exact).abs();
+            assert!(err <= 1e-6, "{family} {kind}: {r} vs {exact}");
+        }
+    }
+}
+
+#[test]
+fn other_families_and_kinds_are_refused() {
+    let e = qmcpy_genz(Family::Gaussian, 3, 1).unwrap_err();
+    assert!(e.to_string().contains("not gaussian"), "{e}");
+    let e = qmcpy_genz(Family::Oscillatory, 3, 0).unwrap_err();
+    assert!(e.to_string().contains("1, 2 or 3, not 0"), "{e}");
+    let e = qmcpy_genz(Family::CornerPeak, 0, 1).unwrap_err();
+    assert!(e.to_string().contains("at least 1"), "{e}");
+}

@@ -136,7 +136,10 @@ fn small_parameters_keep_the_exact_values_digits() {
     // its Laplace transform: (1 + s)^−3 = 1 − 3s + 6s² − …, E[x + y] = 1, E[(x + y)²] = 7/6.
     for a in [1e-12, 1e-8, 1e-5] {
         let e = exact(Family::CornerPeak, a).unwrap();
-        assert!((e - (1.0 - 3.0 * a + 7.0 * a * a)).abs() < 1e-13, "{a}: {e}");
+        assert!(
+            (e - (1.0 - 3.0 * a + 7.0 * a * a)).abs() < 1e-13,
+            "{a}: {e}"
+        );
     }
     // Where it is well conditioned it is kept: ∫∫ (1 + x + y)^{−3} = 1/6 for a = 1.
     assert!((exact(Family::CornerPeak, 1.0).unwrap() - 1.0 / 6.0).abs() < 1e-15);

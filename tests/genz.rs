@@ -63,3 +63,101 @@ fn other_families_and_kinds_are_refused() {
     let e = qmcpy_genz(Family::CornerPeak, 0, 1).unwrap_err();
     assert!(e.to_string().contains("at least 1"), "{e}");
 }
+
+#[cfg(feature = "cli")]
+mod common;
+
+/// `converge --instances`: the medians over instances are the library's, Sobol's median
+/// falls faster than iid points' on the classic Gaussian instances, and flags that do not
+/// apply are one-line errors.
+#[cfg(feature = "cli")]
+#[test]
+fn converge_summarises_random_instances() {
+    use mcint::experiment::convergence::ConvergenceStudy;
+    use mcint::experiment::instances::{Difficulty, across_instances, genz_instance};
+    use mcint::experiment::problem::ProblemSpec;
+    let dir = common::temp_dir("genz-instances");
+    let plot = dir.join("median.svg");
+    let v = common::json(&[
+        "converge",
+        "--problem",
+        "gaussian",
+        "--dim",
+        "4",
+        "--instances",
+        "5",
+        "--samplers",
+        "uniform,sobol",
+        "--min-samples",
+        "64",
+        "--max-samples",
+        "2048",
+        "--replicates",
+        "8",
+        "--seed",
+        "2",
+        "--out",
+        plot.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["instances"], 5);
+    assert!((v["a_norm"].as_f64().unwrap() - 7.03 * 0.4).abs() < 1e-12);
+    let study = ConvergenceStudy::new(
+        vec![SamplerKind::Uniform.design(), SamplerKind::Sobol.design()],
+        64,
+        2048,
+        8,
+        2,
+    )
+    .unwrap();
+    let studies: Vec<_> = (0..5)
+        .map(|k| {
+            let f = genz_instance(Family::Gaussian, 4, Difficulty::Classic, 2, k).unwrap();
+            let p = ProblemSpec::Function(f).resolve().unwrap();
+            study
+                .run(p.estimator.as_ref(), p.exact, p.smooth, || {})
+                .unwrap()
+        })
+        .collect();
+    let lib = across_instances(&studies);
+    for (c, curve) in lib.iter().enumerate() {
+        for (j, row) in curve.rows.iter().enumerate() {
+            let cli = &v["samplers"][c]["rows"][j];
+            assert_eq!(
+                cli["median"].as_f64().unwrap().to_bits(),
+                row.median.to_bits()
+            );
+            assert_eq!(cli["mean"].as_f64().unwrap().to_bits(), row.mean.to_bits());
+        }
+    }
+    assert!(lib[1].slope < lib[0].slope - 0.5, "{lib:?}");
+    assert!(plot.exists());
+    for (args, want) in [
+        (
+            &["converge", "--problem", "pi", "--instances", "2"][..],
+            "not --problem pi",
+        ),
+        (
+            &[
+                "converge",
+                "--problem",
+                "gaussian",
+                "--instances",
+                "2",
+                "--u",
+                "0.3",
+            ][..],
+            "--u: --instances draws",
+        ),
+        (
+            &["converge", "--problem", "ridge", "--instances", "2"][..],
+            "not ridge",
+        ),
+    ] {
+        let mut args = args.to_vec();
+        args.extend(["--out", plot.to_str().unwrap()]);
+        let line = common::one_line_error(&args);
+        assert!(line.contains(want), "{line:?} should say {want:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -5,7 +5,11 @@ use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
-use mcint::experiment::problem::{Problem, ProblemError, ProblemKind};
+use mcint::experiment::functions::FunctionError;
+use mcint::experiment::instances::{
+    Difficulty, InstanceCurve, InstanceError, across_instances, genz_instance,
+};
+use mcint::experiment::problem::{Problem, ProblemError, ProblemKind, ProblemSpec};
 use mcint::plot::PlotError;
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
@@ -43,6 +47,15 @@ pub struct Args {
     csv: Option<PathBuf>,
     #[command(flatten)]
     methods: MethodsArg,
+    /// The Genz protocol: the study on K random instances of the test function (a and u
+    /// uniform, a rescaled to --difficulty), each N's median and mean RMSE over them.
+    #[arg(long, value_name = "K")]
+    instances: Option<u32>,
+    /// The instances' ‖a‖₁: classic (the classic test's b·d/10: oscillatory 9.0, product-peak
+    /// 7.25, corner-peak 1.85, gaussian 7.03, continuous 20.4, discontinuous 4.3 at d = 10) or
+    /// a positive number [default: classic].
+    #[arg(long, value_name = "classic|NORM", requires = "instances")]
+    difficulty: Option<Difficulty>,
     #[command(flatten)]
     output: JsonArg,
 }
@@ -186,6 +199,9 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         format!("{flag}: {e}")
     })?;
     check_outputs(&args.out, args.csv.as_deref())?;
+    if let Some(count) = args.instances {
+        return run_instances(&args, &study_design, count, given);
+    }
     let problem = args.problem.resolve(given)?;
     problem.check_varies().map_err(|e: ProblemError| {
         let flag = if args.problem.problem == ProblemKind::Pixel {
@@ -258,6 +274,127 @@ pub fn run(args: Args, given: &[String], quiet: bool) -> CliResult {
         if let Some(p) = &args.csv {
             println!("wrote {}", p.display());
         }
+    }
+    Ok(())
+}
+
+/// One row of `--instances`' CSV.
+#[derive(Debug, Serialize)]
+struct InstanceRecord<'a> {
+    sampler: &'a str,
+    requested: u64,
+    samples: u64,
+    median_rmse: f64,
+    mean_rmse: f64,
+}
+
+/// What `--json` prints with `--instances`.
+#[derive(Debug, Serialize)]
+struct InstancesOutput<'a> {
+    problem: &'a str,
+    instances: u32,
+    a_norm: f64,
+    samplers: &'a [InstanceCurve],
+}
+
+/// The most instances `--instances` takes.
+const MAX_INSTANCES: u32 = 10_000;
+
+/// `--instances K`: the study on K random instances of a Genz family, summarised.
+fn run_instances(
+    args: &Args,
+    study_design: &ConvergenceStudy,
+    count: u32,
+    given: &[String],
+) -> CliResult {
+    let ProblemKind::Function(family) = args.problem.problem else {
+        return Err(format!("--instances: the Genz protocol draws instances of a test function, not --problem {}; give --problem oscillatory, product-peak, corner-peak, gaussian, continuous or discontinuous", args.problem.problem.name()).into());
+    };
+    for (id, flag) in [("a", "--a"), ("u", "--u"), ("kind_coeff", "--kind-coeff")] {
+        if given.iter().any(|g| g == id) {
+            return Err(format!("{flag}: --instances draws a and u at random (their ‖a‖₁ set by --difficulty); leave {flag} out").into());
+        }
+    }
+    if !(1..=MAX_INSTANCES).contains(&count) {
+        return Err(format!("--instances: {count} is not between 1 and {MAX_INSTANCES}").into());
+    }
+    let dim = args.problem.function.dim;
+    let difficulty = args.difficulty.unwrap_or(Difficulty::Classic);
+    let a_norm = difficulty
+        .norm(family, dim)
+        .map_err(|e| format!("--instances: {e}"))?;
+    let mut studies = Vec::with_capacity(count as usize);
+    for k in 0..count {
+        let f = genz_instance(family, dim, difficulty, args.seed, u64::from(k)).map_err(
+            |e| match e {
+                InstanceError::Function(
+                    FunctionError::ZeroDimension | FunctionError::DimensionTooLarge { .. },
+                ) => format!("--dim: {e}"),
+                _ => format!("--difficulty: instance {k}: {e}"),
+            },
+        )?;
+        let problem = ProblemSpec::Function(f).resolve()?;
+        studies.push(study(&problem, study_design, None, true)?);
+    }
+    let summary = across_instances(&studies);
+    let medians: Vec<SamplerCurve> = summary.iter().map(InstanceCurve::median_curve).collect();
+    let name = format!(
+        "{family} in {dim}-D, {count} instances, ‖a‖₁ = {}",
+        super::report::significant(a_norm, 4)
+    );
+    if let Some(path) = &args.csv {
+        let rows: Vec<InstanceRecord> = summary
+            .iter()
+            .flat_map(|c| {
+                c.rows.iter().map(|r| InstanceRecord {
+                    sampler: &c.sampler,
+                    requested: r.requested,
+                    samples: r.samples,
+                    median_rmse: r.median,
+                    mean_rmse: r.mean,
+                })
+            })
+            .collect();
+        super::output::write_csv(path, &rows)?;
+    }
+    let skipped = unplottable(&medians, &args.out);
+    if args.output.json {
+        let out = InstancesOutput {
+            problem: &name,
+            instances: count,
+            a_norm,
+            samplers: &summary,
+        };
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        println!(
+            "{name}, {} replicates per N per instance; RMSE of each instance, then its median and mean over the instances\n",
+            args.replicates
+        );
+        print_slopes(&medians);
+        println!();
+        println!(
+            "{:<11} {:>9} {:>13} {:>13}",
+            "sampler", "samples", "median rmse", "mean rmse"
+        );
+        for c in &summary {
+            for r in &c.rows {
+                println!(
+                    "{:<11} {:>9} {:>13.4e} {:>13.4e}",
+                    c.sampler, r.samples, r.median, r.mean
+                );
+            }
+        }
+        if let Some(w) = &skipped {
+            println!("\nwarning: {w}");
+        }
+    }
+    if skipped.is_none() {
+        super::figures::convergence_plot(
+            &args.out,
+            &format!("{name}: median RMSE against N"),
+            &medians,
+        )?;
     }
     Ok(())
 }

@@ -13,6 +13,7 @@ pub mod convergence;
 pub mod edge;
 pub mod functions;
 pub mod genz;
+pub mod instances;
 pub mod irradiance;
 pub mod peak;
 pub mod pi;

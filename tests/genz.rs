@@ -161,3 +161,59 @@ fn converge_summarises_random_instances() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `variance --instances`: each row's median and mean RMSE over instances are the library's
+/// tables' summarised, bit for bit.
+#[cfg(feature = "cli")]
+#[test]
+fn variance_summarises_random_instances() {
+    use mcint::experiment::instances::{Difficulty, across_instance_tables, genz_instance};
+    use mcint::experiment::problem::ProblemSpec;
+    use mcint::experiment::variance::variance_table;
+    let v = common::json(&[
+        "variance",
+        "--problem",
+        "continuous",
+        "--dim",
+        "3",
+        "--instances",
+        "3",
+        "--difficulty",
+        "2.5",
+        "--samples",
+        "512",
+        "--replicates",
+        "8",
+        "--seed",
+        "4",
+        "--json",
+    ]);
+    assert_eq!(
+        (v["instances"].as_u64(), v["a_norm"].as_f64()),
+        (Some(3), Some(2.5))
+    );
+    let tables: Vec<_> = (0..3)
+        .map(|k| {
+            let f = genz_instance(Family::Continuous, 3, Difficulty::Norm(2.5), 4, k).unwrap();
+            let p = ProblemSpec::Function(f).resolve().unwrap();
+            let designs = SamplerKind::ALL.map(SamplerKind::design);
+            variance_table(p.estimator.as_ref(), p.exact, &designs, 512, 8, 4, &[]).unwrap()
+        })
+        .collect();
+    let lib = across_instance_tables(&tables);
+    assert_eq!(v["rows"].as_array().unwrap().len(), lib.len());
+    for (row, cli) in lib.iter().zip(v["rows"].as_array().unwrap()) {
+        assert_eq!(cli["sampler"], row.sampler.as_str());
+        assert_eq!(
+            cli["median_rmse"].as_f64().unwrap().to_bits(),
+            row.median_rmse.to_bits()
+        );
+        assert_eq!(
+            cli["mean_rmse"].as_f64().unwrap().to_bits(),
+            row.mean_rmse.to_bits()
+        );
+    }
+    // Sobol beats iid points on the median instance.
+    let rmse = |s: &str| lib.iter().find(|r| r.sampler == s).unwrap().median_rmse;
+    assert!(rmse("sobol") < 0.2 * rmse("uniform"));
+}

@@ -5,11 +5,8 @@ use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
-use mcint::experiment::functions::FunctionError;
-use mcint::experiment::instances::{
-    Difficulty, InstanceCurve, InstanceError, across_instances, genz_instance,
-};
-use mcint::experiment::problem::{Problem, ProblemError, ProblemKind, ProblemSpec};
+use mcint::experiment::instances::{Difficulty, InstanceCurve, across_instances};
+use mcint::experiment::problem::{Problem, ProblemError, ProblemKind};
 use mcint::plot::PlotError;
 use mcint::sampler::SamplerKind;
 use serde::Serialize;
@@ -297,9 +294,6 @@ struct InstancesOutput<'a> {
     samplers: &'a [InstanceCurve],
 }
 
-/// The most instances `--instances` takes.
-const MAX_INSTANCES: u32 = 10_000;
-
 /// `--instances K`: the study on K random instances of a Genz family, summarised.
 fn run_instances(
     args: &Args,
@@ -307,41 +301,15 @@ fn run_instances(
     count: u32,
     given: &[String],
 ) -> CliResult {
-    let ProblemKind::Function(family) = args.problem.problem else {
-        return Err(format!("--instances: the Genz protocol draws instances of a test function, not --problem {}; give --problem oscillatory, product-peak, corner-peak, gaussian, continuous or discontinuous", args.problem.problem.name()).into());
-    };
-    for (id, flag) in [("a", "--a"), ("u", "--u"), ("kind_coeff", "--kind-coeff")] {
-        if given.iter().any(|g| g == id) {
-            return Err(format!("{flag}: --instances draws a and u at random (their ‖a‖₁ set by --difficulty); leave {flag} out").into());
-        }
-    }
-    if !(1..=MAX_INSTANCES).contains(&count) {
-        return Err(format!("--instances: {count} is not between 1 and {MAX_INSTANCES}").into());
-    }
-    let dim = args.problem.function.dim;
-    let difficulty = args.difficulty.unwrap_or(Difficulty::Classic);
-    let a_norm = difficulty
-        .norm(family, dim)
-        .map_err(|e| format!("--instances: {e}"))?;
-    let mut studies = Vec::with_capacity(count as usize);
-    for k in 0..count {
-        let f = genz_instance(family, dim, difficulty, args.seed, u64::from(k)).map_err(
-            |e| match e {
-                InstanceError::Function(
-                    FunctionError::ZeroDimension | FunctionError::DimensionTooLarge { .. },
-                ) => format!("--dim: {e}"),
-                _ => format!("--difficulty: instance {k}: {e}"),
-            },
-        )?;
-        let problem = ProblemSpec::Function(f).resolve()?;
-        studies.push(study(&problem, study_design, None, true)?);
+    let (name, a_norm, problems) =
+        args.problem
+            .instances(count, args.difficulty, args.seed, given)?;
+    let mut studies = Vec::with_capacity(problems.len());
+    for problem in &problems {
+        studies.push(study(problem, study_design, None, true)?);
     }
     let summary = across_instances(&studies);
     let medians: Vec<SamplerCurve> = summary.iter().map(InstanceCurve::median_curve).collect();
-    let name = format!(
-        "{family} in {dim}-D, {count} instances, ‖a‖₁ = {}",
-        super::report::significant(a_norm, 4)
-    );
     if let Some(path) = &args.csv {
         let rows: Vec<InstanceRecord> = summary
             .iter()

@@ -4,6 +4,7 @@ use super::CliResult;
 use super::args::{JsonArg, MethodsArg};
 use super::problem::ProblemArgs;
 use mcint::adaptive::AdaptiveMethod;
+use mcint::experiment::instances::{Difficulty, InstanceVarianceRow, across_instance_tables};
 use mcint::experiment::problem::Problem;
 use mcint::experiment::variance::{
     VarianceError, VarianceRow, VarianceWarning, check_methods, records, variance_table,
@@ -30,6 +31,14 @@ pub struct Args {
     csv: Option<PathBuf>,
     #[command(flatten)]
     methods: MethodsArg,
+    /// The Genz protocol: the table on K random instances of the test function (a and u
+    /// uniform, a rescaled to --difficulty), each row's median and mean RMSE over them.
+    #[arg(long, value_name = "K")]
+    instances: Option<u32>,
+    /// The instances' ‖a‖₁: classic (the classic test's b·d/10) or a positive number
+    /// [default: classic].
+    #[arg(long, value_name = "classic|NORM", requires = "instances")]
+    difficulty: Option<Difficulty>,
     #[command(flatten)]
     output: JsonArg,
 }
@@ -142,23 +151,18 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         super::output::check_distinct(&[("--csv", p)])?;
     }
     check_methods(&args.methods.methods).map_err(|e| format!("--methods: {e}"))?;
+    if let Some(count) = args.instances {
+        return run_instances(&args, count, given);
+    }
     let problem = args.problem.resolve(given)?;
-    let rows = table(
+    let rows = flagged(table(
         &problem,
         args.samples,
         args.replicates,
         args.seed,
         &args.methods.methods,
         args.csv.as_deref(),
-    )
-    .map_err(|e| match e.downcast_ref::<VarianceError>() {
-        Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
-        Some(VarianceError::Evaluations(_)) => format!("--samples: {e}").into(),
-        Some(VarianceError::Adaptive(_) | VarianceError::DuplicateMethod(_)) => {
-            format!("--methods: {e}").into()
-        }
-        _ => e,
-    })?;
+    ))?;
     if args.output.json {
         let out = Output {
             problem: &problem.name,
@@ -179,6 +183,86 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
         print_table(&rows, args.samples);
         println!(
             "\n(reduction = variance of iid uniform / variance of the method, at equal evaluations)"
+        );
+    }
+    Ok(())
+}
+
+/// A table's error, naming the flag behind it.
+fn flagged<T>(r: Result<T, Box<dyn std::error::Error>>) -> Result<T, Box<dyn std::error::Error>> {
+    r.map_err(|e| match e.downcast_ref::<VarianceError>() {
+        Some(VarianceError::Replicates(_)) => format!("--replicates: {e}").into(),
+        Some(VarianceError::Evaluations(_)) => format!("--samples: {e}").into(),
+        Some(VarianceError::Adaptive(_) | VarianceError::DuplicateMethod(_)) => {
+            format!("--methods: {e}").into()
+        }
+        _ => e,
+    })
+}
+
+/// What `--json` prints with `--instances`.
+#[derive(Debug, Serialize)]
+struct InstancesOutput<'a> {
+    problem: &'a str,
+    instances: u32,
+    a_norm: f64,
+    replicates: u32,
+    requested_evaluations: u64,
+    rows: &'a [InstanceVarianceRow],
+}
+
+/// `--instances K`: the table on K random instances of a Genz family, summarised.
+fn run_instances(args: &Args, count: u32, given: &[String]) -> CliResult {
+    let (name, a_norm, problems) =
+        args.problem
+            .instances(count, args.difficulty, args.seed, given)?;
+    let tables = problems
+        .iter()
+        .map(|p| {
+            flagged(table(
+                p,
+                args.samples,
+                args.replicates,
+                args.seed,
+                &args.methods.methods,
+                None,
+            ))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let rows = across_instance_tables(&tables);
+    if let Some(path) = &args.csv {
+        super::output::write_csv(path, &rows)?;
+    }
+    if args.output.json {
+        let out = InstancesOutput {
+            problem: &name,
+            instances: count,
+            a_norm,
+            replicates: args.replicates,
+            requested_evaluations: args.samples,
+            rows: &rows,
+        };
+        println!("{}", serde_json::to_string(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{name}, {} replicates per method per instance; RMSE of each instance, then its median and mean over the instances\n",
+        args.replicates
+    );
+    println!(
+        "{:<11} {:<16} {:>11} {:>13} {:>13} {:>17}",
+        "sampler", "method", "evaluations", "median rmse", "mean rmse", "median reduction"
+    );
+    for r in &rows {
+        println!(
+            "{:<11} {:<16} {:>11} {:>13.4e} {:>13.4e} {:>17}",
+            r.sampler,
+            r.method.name(),
+            r.evaluations,
+            r.median_rmse,
+            r.mean_rmse,
+            r.median_reduction
+                .map_or_else(|| "—".to_owned(), |x| format!("{x:.1}"))
         );
     }
     Ok(())

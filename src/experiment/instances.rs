@@ -15,6 +15,7 @@
 
 use super::convergence::{ConvergenceRow, SamplerCurve, fit_log_log};
 use super::functions::{Family, FunctionError, TestFunction};
+use super::variance::{Method, VarianceRow};
 use crate::hash::unit_f64;
 use crate::stream::StreamKey;
 use serde::Serialize;
@@ -175,6 +176,69 @@ impl InstanceCurve {
     }
 }
 
+/// The median of `e` (sorted in place; NaN for none).
+fn median(e: &mut [f64]) -> f64 {
+    e.sort_by(f64::total_cmp);
+    let m = e.len();
+    match m {
+        0 => f64::NAN,
+        _ if m % 2 == 1 => e[m / 2],
+        _ => 0.5 * (e[m / 2 - 1] + e[m / 2]),
+    }
+}
+
+/// One row of a variance table over instances: a sampler and method's RMSE and variance
+/// reduction, each as the median and mean over the instances.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InstanceVarianceRow {
+    /// The design's label.
+    pub sampler: String,
+    /// The method.
+    pub method: Method,
+    /// Integrand evaluations per estimate.
+    pub evaluations: u64,
+    /// The median over instances of the RMSE.
+    pub median_rmse: f64,
+    /// The mean over instances of the RMSE.
+    pub mean_rmse: f64,
+    /// The median over instances of the reduction factor, among the instances that have one
+    /// (`None` where none has).
+    pub median_reduction: Option<f64>,
+}
+
+/// The variance tables of several instances (each the same rows) summarised: per row, the
+/// median and mean RMSE and the median reduction over the instances.
+///
+/// # Panics
+/// If the tables differ in their rows (they come from one table run on each instance).
+pub fn across_instance_tables(tables: &[Vec<VarianceRow>]) -> Vec<InstanceVarianceRow> {
+    let Some(first) = tables.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let rows: Vec<&VarianceRow> = tables.iter().map(|t| &t[i]).collect();
+            assert!(
+                rows.iter()
+                    .all(|r| r.sampler == row.sampler && r.method == row.method),
+                "one table per instance"
+            );
+            let mut rmse: Vec<f64> = rows.iter().map(|r| r.rmse).collect();
+            let mut reductions: Vec<f64> = rows.iter().filter_map(|r| r.reduction).collect();
+            InstanceVarianceRow {
+                sampler: row.sampler.clone(),
+                method: row.method,
+                evaluations: row.evaluations,
+                mean_rmse: rmse.iter().sum::<f64>() / rmse.len() as f64,
+                median_rmse: median(&mut rmse),
+                median_reduction: (!reductions.is_empty()).then(|| median(&mut reductions)),
+            }
+        })
+        .collect()
+}
+
 /// The studies of several instances (each the same samplers and sizes) summarised: per
 /// sampler and size, the median and mean of the instances' RMSEs.
 ///
@@ -201,18 +265,11 @@ pub fn across_instances(studies: &[Vec<SamplerCurve>]) -> Vec<InstanceCurve> {
                             s[c].rows[j].rmse
                         })
                         .collect();
-                    e.sort_by(f64::total_cmp);
-                    let m = e.len();
-                    let median = if m % 2 == 1 {
-                        e[m / 2]
-                    } else {
-                        0.5 * (e[m / 2 - 1] + e[m / 2])
-                    };
                     InstanceRow {
                         requested: row.requested,
                         samples: row.samples,
-                        median,
-                        mean: e.iter().sum::<f64>() / m as f64,
+                        mean: e.iter().sum::<f64>() / e.len() as f64,
+                        median: median(&mut e),
                     }
                 })
                 .collect();

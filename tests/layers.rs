@@ -19,6 +19,7 @@ const ORDER: [&str; 16] = [
     "warp",
     "estimate",
     "adaptive",
+    "measure",
     "geometry",
     "light",
     "render",

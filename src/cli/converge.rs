@@ -6,10 +6,11 @@ use super::problem::ProblemArgs;
 use super::{CliResult, Invocation};
 use mcint::estimate::IntegrateError;
 use mcint::experiment::convergence::{ConvergenceError, ConvergenceStudy, SamplerCurve, records};
+use mcint::experiment::instances::{Difficulty, InstanceCurve, across_instances};
 use mcint::experiment::problem::{Problem, ProblemError, ProblemKind};
 use mcint::plot::PlotError;
 use mcint::sampler::SamplerKind;
-use mcint::work::Executor;
+use mcint::work::{Executor, Local};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -45,6 +46,15 @@ pub struct Args {
     csv: Option<PathBuf>,
     #[command(flatten)]
     methods: MethodsArg,
+    /// The Genz protocol: the study on K random instances of the test function (a and u
+    /// uniform, a rescaled to --difficulty), each N's median and mean RMSE over them.
+    #[arg(long, value_name = "K")]
+    instances: Option<u32>,
+    /// The instances' ‖a‖₁: classic (the classic test's b·d/10: oscillatory 9.0, product-peak
+    /// 7.25, corner-peak 1.85, gaussian 7.03, continuous 20.4, discontinuous 4.3 at d = 10) or
+    /// a positive number [default: classic].
+    #[arg(long, value_name = "classic|NORM", requires = "instances")]
+    difficulty: Option<Difficulty>,
     #[command(flatten)]
     output: JsonArg,
     #[command(flatten)]
@@ -193,6 +203,12 @@ pub fn run(args: Args, inv: &Invocation, quiet: bool) -> CliResult {
         format!("{flag}: {e}")
     })?;
     check_outputs(&args.out, args.csv.as_deref())?;
+    if let Some(count) = args.instances {
+        if args.distribute.distributed() || args.distribute.state_out.is_some() {
+            return Err("--instances runs in one process for now: leave out --shard, --state-out, --checkpoint and --resume".into());
+        }
+        return run_instances(&args, &study_design, count, given);
+    }
     let problem = args.problem.resolve(given)?;
     problem.check_varies().map_err(|e: ProblemError| {
         let flag = if args.problem.problem == ProblemKind::Pixel {
@@ -269,6 +285,98 @@ pub fn run(args: Args, inv: &Invocation, quiet: bool) -> CliResult {
         if let Some(p) = &args.csv {
             println!("wrote {}", p.display());
         }
+    }
+    Ok(())
+}
+
+/// One row of `--instances`' CSV.
+#[derive(Debug, Serialize)]
+struct InstanceRecord<'a> {
+    sampler: &'a str,
+    requested: u64,
+    samples: u64,
+    median_rmse: f64,
+    mean_rmse: f64,
+}
+
+/// What `--json` prints with `--instances`.
+#[derive(Debug, Serialize)]
+struct InstancesOutput<'a> {
+    problem: &'a str,
+    instances: u32,
+    a_norm: f64,
+    samplers: &'a [InstanceCurve],
+}
+
+/// `--instances K`: the study on K random instances of a Genz family, summarised.
+fn run_instances(
+    args: &Args,
+    study_design: &ConvergenceStudy,
+    count: u32,
+    given: &[String],
+) -> CliResult {
+    let (name, a_norm, problems) =
+        args.problem
+            .instances(count, args.difficulty, args.seed, given)?;
+    let mut studies = Vec::with_capacity(problems.len());
+    for problem in &problems {
+        studies.push(study(problem, study_design, None, true, &Local)?);
+    }
+    let summary = across_instances(&studies);
+    let medians: Vec<SamplerCurve> = summary.iter().map(InstanceCurve::median_curve).collect();
+    if let Some(path) = &args.csv {
+        let rows: Vec<InstanceRecord> = summary
+            .iter()
+            .flat_map(|c| {
+                c.rows.iter().map(|r| InstanceRecord {
+                    sampler: &c.sampler,
+                    requested: r.requested,
+                    samples: r.samples,
+                    median_rmse: r.median,
+                    mean_rmse: r.mean,
+                })
+            })
+            .collect();
+        super::output::write_csv(path, &rows)?;
+    }
+    let skipped = unplottable(&medians, &args.out);
+    if args.output.json {
+        let out = InstancesOutput {
+            problem: &name,
+            instances: count,
+            a_norm,
+            samplers: &summary,
+        };
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        println!(
+            "{name}, {} replicates per N per instance; RMSE of each instance, then its median and mean over the instances\n",
+            args.replicates
+        );
+        print_slopes(&medians);
+        println!();
+        println!(
+            "{:<11} {:>9} {:>13} {:>13}",
+            "sampler", "samples", "median rmse", "mean rmse"
+        );
+        for c in &summary {
+            for r in &c.rows {
+                println!(
+                    "{:<11} {:>9} {:>13.4e} {:>13.4e}",
+                    c.sampler, r.samples, r.median, r.mean
+                );
+            }
+        }
+        if let Some(w) = &skipped {
+            println!("\nwarning: {w}");
+        }
+    }
+    if skipped.is_none() {
+        super::figures::convergence_plot(
+            &args.out,
+            &format!("{name}: median RMSE against N"),
+            &medians,
+        )?;
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ use super::lattice::PeriodizeArg;
 use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
 use mcint::estimate::Configure;
-use mcint::estimate::{BoxDomain, FnIntegrand, ImportanceSampled, NonFinitePolicy};
+use mcint::estimate::NonFinitePolicy;
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
 use std::path::PathBuf;
@@ -54,10 +54,10 @@ pub fn run(args: Args, given: &[String]) -> CliResult {
             exact: f.exact(),
             json: args.estimate.output.json,
         };
-        return run.run(&FnIntegrand::new(f.dim(), |x: &[f64]| f.eval(x)), start);
+        return run.run(&f, start);
     }
-    let cube = BoxDomain::unit(f.dim())?;
-    let est = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f.eval(x), 1, &cube);
+    // A test function is its own estimator on the unit cube, evaluated a block at a time.
+    let est = &f;
     let mut integrator = args.estimate.integrator()?;
     if args.function.infinite_at_origin() && !integrator.design().info(1).randomized() {
         return Err("--scramble: keister maps x to Φ⁻¹(x), −∞ at the origin where unscrambled sequences start; use the default scramble (owen for sobol, permute for halton, shift for lattice)".into());

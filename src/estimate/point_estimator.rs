@@ -207,7 +207,7 @@ impl<F: Fn(&[f64]) -> f64 + Sync> PointEstimator for FnIntegrand<F> {
 /// The first row of `values` (`k` per point) with a non-finite value, as a bad point with its
 /// point copied to the start of `scratch`; one branch-free pass when there is none.
 #[inline]
-fn first_non_finite(
+pub(crate) fn first_non_finite(
     points: &[f64],
     dim: usize,
     scratch: &mut [f64],

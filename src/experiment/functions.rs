@@ -183,7 +183,7 @@ pub struct TestFunction {
     a: Vec<f64>,
     u: Vec<f64>,
     /// π^{d/2} for Keister.
-    scale: f64,
+    pub(super) scale: f64,
 }
 
 /// `v` with one entry per dimension: a single value is repeated.
@@ -459,7 +459,7 @@ impl TestFunction {
 }
 
 /// The offset of the ridge's Gaussian `j` from its centre along every axis.
-fn ridge_offset(j: usize) -> f64 {
+pub(super) fn ridge_offset(j: usize) -> f64 {
     0.5 * (j as f64 / (RIDGE_PEAKS - 1) as f64 - 0.5)
 }
 

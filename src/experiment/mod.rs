@@ -12,6 +12,7 @@ pub mod convergence;
 pub mod edge;
 pub mod functions;
 pub mod irradiance;
+mod kernels;
 pub mod peak;
 pub mod pi;
 pub mod problem;

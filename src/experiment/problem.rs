@@ -6,7 +6,7 @@ use super::functions::{Family, TestFunction};
 use super::irradiance::IrradianceProblem;
 use super::pi::PiIndicator;
 use crate::estimate::Configure;
-use crate::estimate::{FnIntegrand, IntegrateError, Integrator, PointEstimator};
+use crate::estimate::{IntegrateError, Integrator, PointEstimator};
 use crate::name::UnknownName;
 use crate::render::IrradianceError;
 use crate::sampler::SamplerKind;
@@ -203,15 +203,12 @@ impl ProblemSpec {
                     p.exact(),
                     p.smooth(),
                 ),
-                ProblemSpec::Function(f) => {
-                    let g = f.clone();
-                    (
-                        format!("{} in {}-D", f.family(), f.dim()),
-                        Box::new(FnIntegrand::new(f.dim(), move |x: &[f64]| g.eval(x))),
-                        f.exact(),
-                        f.family() != Family::Discontinuous,
-                    )
-                }
+                ProblemSpec::Function(f) => (
+                    format!("{} in {}-D", f.family(), f.dim()),
+                    Box::new(f.clone()),
+                    f.exact(),
+                    f.family() != Family::Discontinuous,
+                ),
             };
         let (exact, closed_form) = match exact {
             Some(x) => (x, true),

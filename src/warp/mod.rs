@@ -35,7 +35,7 @@ pub use distributions::{
     UniformTriangle, WarpError,
 };
 pub use frame::Frame;
-pub use normal::{normal_cdf, normal_pdf, normal_quantile, normal_sf};
+pub use normal::{normal_cdf, normal_pdf, normal_quantile, normal_quantiles, normal_sf};
 pub use sphere::{
     cone_to_square, cosine_hemisphere_pdf, cosine_hemisphere_to_square, cosine_power_pdf,
     cosine_power_to_square, square_to_cone, square_to_cosine_hemisphere, square_to_cosine_power,

@@ -65,6 +65,44 @@ pub fn normal_quantile(p: f64) -> f64 {
     if q < 0.0 { -value } else { value }
 }
 
+/// [`normal_quantile`] of every `p` of `ps` into `out` (the shorter of the two), with the same
+/// bits, a block at a time: the centre's rational function, which has no branch, `ln` or `√`,
+/// is computed for every entry in one loop the compiler vectorizes (4 lanes with AVX2, 8 with
+/// AVX-512, chosen at run time), and only the entries outside the centre, `|p − ½| > 0.425`
+/// (or NaN), are computed again one at a time. For uniform `p` that is 15% of them.
+///
+/// # Example
+/// ```
+/// use mcint::warp::{normal_quantile, normal_quantiles};
+///
+/// let ps = [0.5, 0.975, 1e-12, 1.0, 0.3];
+/// let mut out = [0.0; 5];
+/// normal_quantiles(&ps, &mut out);
+/// for (p, x) in ps.iter().zip(out) {
+///     assert_eq!(x.to_bits(), normal_quantile(*p).to_bits());
+/// }
+/// ```
+#[multiversion::multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx512bw",
+    "x86_64+avx2+avx+fma"
+))]
+pub fn normal_quantiles(ps: &[f64], out: &mut [f64]) {
+    let mut tails = false;
+    for (&p, x) in ps.iter().zip(out.iter_mut()) {
+        let q = p - 0.5;
+        let r = 0.180625 - q * q;
+        *x = q * poly(&CENTRE_NUM, r) / poly(&CENTRE_DEN, r);
+        tails |= !(q.abs() <= 0.425);
+    }
+    if tails {
+        for (&p, x) in ps.iter().zip(out.iter_mut()) {
+            if !((p - 0.5).abs() <= 0.425) {
+                *x = normal_quantile(p);
+            }
+        }
+    }
+}
+
 /// `Σ cₖ xᵏ` by Horner's rule, coefficients from the constant term up.
 #[inline(always)]
 fn poly(c: &[f64; 8], x: f64) -> f64 {
@@ -161,6 +199,39 @@ mod tests {
                 1.0 - normal_sf(normal_quantile(p))
             };
             assert!((back - p).abs() <= 8.0 * f64::EPSILON, "{p}: {back}");
+        }
+    }
+
+    /// The block form has the scalar form's bits everywhere: the centre, both tails, the
+    /// boundaries of the centre, 0, 1, outside [0, 1] and NaN, in blocks of every length
+    /// mod 8 (the vector loop's remainders).
+    #[test]
+    fn the_block_quantile_has_the_scalar_bits() {
+        let mut ps: Vec<f64> = REFERENCE.iter().map(|r| r.0).collect();
+        ps.extend([
+            0.0,
+            1.0,
+            -0.1,
+            1.1,
+            f64::NAN,
+            0.075,
+            0.925,
+            0.5,
+            f64::INFINITY,
+        ]);
+        ps.extend([
+            0.075f64.next_down(),
+            0.925f64.next_up(),
+            1e-320,
+            1.0 - 1e-16,
+        ]);
+        ps.extend((0..2000).map(|i| crate::hash::unit_f64(crate::hash::splitmix(7, i))));
+        for len in [0, 1, 3, 7, 8, 9, 15, 16, 17, ps.len()] {
+            let mut out = vec![0.0; len];
+            normal_quantiles(&ps[..len], &mut out);
+            for (p, x) in ps.iter().zip(&out) {
+                assert_eq!(x.to_bits(), normal_quantile(*p).to_bits(), "p = {p}");
+            }
         }
     }
 

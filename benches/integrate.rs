@@ -1,10 +1,13 @@
 //! The integrator: evaluations per second on the 8-D Genz Gaussian (1 thread and all), and the
 //! per-sample overhead of `Integrator::integrate` on a trivial integrand against a hand-written
-//! fill-and-sum loop over the same scrambled Sobol points; runs to a tolerance.
+//! fill-and-sum loop over the same scrambled Sobol points; runs to a tolerance; the built-in test
+//! functions point by point (`FnIntegrand` of `eval`) against their block form (`TestFunction`
+//! as its own estimator, `src/experiment/kernels.rs`), one thread: the same bits, the ratio is
+//! the kernels' gain.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mcint::estimate::Configure;
-use mcint::estimate::{BoxDomain, Integrator};
+use mcint::estimate::{BoxDomain, FnIntegrand, Integrator};
 use mcint::experiment::functions::{Family, TestFunction};
 use mcint::experiment::threads::one_and_all_threads;
 use mcint::sampler::{Sampler, SamplerKind};
@@ -82,5 +85,30 @@ fn tolerance(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, genz, overhead, tolerance);
+fn blocks(c: &mut Criterion) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut group = c.benchmark_group("test_function_blocks");
+    for (family, dim, a, n) in [
+        (Family::Keister, 3, 0.0, N),
+        (Family::Gaussian, 8, 10.0, N),
+        (Family::Ridge, 4, 10.0, N / 16),
+    ] {
+        let f = TestFunction::new(family, dim, &[a], &[0.5]).unwrap();
+        let point = FnIntegrand::new(dim, |x: &[f64]| f.eval(x));
+        let run = Integrator::new(SamplerKind::Sobol, n).replicates(2);
+        group.throughput(Throughput::Elements(2 * n));
+        group.bench_function(BenchmarkId::new(family.name(), "point"), |b| {
+            b.iter(|| pool.install(|| black_box(run.run(&point).unwrap())))
+        });
+        group.bench_function(BenchmarkId::new(family.name(), "block"), |b| {
+            b.iter(|| pool.install(|| black_box(run.run(&f).unwrap())))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, genz, overhead, tolerance, blocks);
 criterion_main!(benches);

@@ -1,8 +1,8 @@
 //! The test functions of [`functions`](super::functions) a block of points at a time, with the
 //! bits of their one-point form.
 //!
-//! A block arrives row-major (`m × d`, a point per row). It is copied into a small column-major
-//! buffer on the stack, a chunk of points at a time, so that every loop below runs down a
+//! A block arrives row-major (`m × d`, a point per row). It is copied into a column-major
+//! buffer (the estimator's scratch space, 34 KiB at most), a chunk of points at a time, so that every loop below runs down a
 //! column: the same operation on consecutive points, which the compiler vectorizes (4 lanes
 //! with AVX2). Each point still sees its own operations in the one-point order — the sums and
 //! products over the axes run from axis 0 up and start from the first term, as `Iterator::sum`
@@ -16,8 +16,7 @@ use crate::estimate::{BadPoint, BadSample, PointEstimator};
 use crate::warp::normal_quantiles;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
-/// Doubles in the column buffer: 32 KiB on the stack, a chunk of `CHUNK_VALUES / d` points
-/// (at most [`MAX_CHUNK`]).
+/// Doubles of columns at most: a chunk of `CHUNK_VALUES / d` points (at most [`MAX_CHUNK`]).
 const CHUNK_VALUES: usize = 4096;
 /// Points per chunk at most: the block size every engine uses.
 const MAX_CHUNK: usize = crate::estimate::BLOCK;
@@ -35,7 +34,7 @@ impl PointEstimator for TestFunction {
     }
 
     fn scratch_len(&self) -> usize {
-        TestFunction::dim(self)
+        scratch_len(TestFunction::dim(self))
     }
 
     fn eval(&self, u: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Result<(), BadSample> {
@@ -54,29 +53,30 @@ impl PointEstimator for TestFunction {
         scratch: &mut [f64],
         values: &mut [f64],
     ) -> Result<(), BadPoint> {
-        eval_rows(self, points, values);
+        eval_rows(self, points, scratch, values);
         crate::estimate::first_non_finite(points, TestFunction::dim(self), scratch, values, 1)
     }
 }
 
 /// Writes `f` at each row of `points` (`m × d`, row-major) into `values` (`m`), with the bits of
-/// [`TestFunction::eval`] at each row. Dimensions past [`CHUNK_VALUES`] go point by point.
-pub(super) fn eval_rows(f: &TestFunction, points: &[f64], values: &mut [f64]) {
+/// [`TestFunction::eval`] at each row, using `scratch` for the columns: chunks of
+/// `scratch.len() / (d + 1)` points (at most [`MAX_CHUNK`]); with room for no point, or past
+/// [`CHUNK_VALUES`] dimensions, point by point.
+pub(super) fn eval_rows(f: &TestFunction, points: &[f64], scratch: &mut [f64], values: &mut [f64]) {
     let d = f.dim();
-    if d > CHUNK_VALUES {
+    let chunk = (scratch.len() / (d + 1)).min(MAX_CHUNK);
+    if d > CHUNK_VALUES || chunk == 0 {
         for (x, v) in points.chunks_exact(d).zip(values.iter_mut()) {
             *v = f.eval(x);
         }
         return;
     }
-    let chunk = (CHUNK_VALUES / d).min(MAX_CHUNK);
-    let mut columns = [0.0; CHUNK_VALUES];
-    let mut acc = [0.0; MAX_CHUNK];
+    let (columns, acc) = scratch.split_at_mut(chunk * d);
     for (rows, out) in points.chunks(chunk * d).zip(values.chunks_mut(chunk)) {
         let n = out.len();
-        for (p, x) in rows.chunks_exact(d).enumerate() {
-            for (j, &xj) in x.iter().enumerate() {
-                columns[j * n + p] = xj;
+        for (j, column) in columns.chunks_exact_mut(n).take(d).enumerate() {
+            for (c, x) in column.iter_mut().zip(rows.chunks_exact(d)) {
+                *c = x[j];
             }
         }
         let cols = Columns {
@@ -84,6 +84,16 @@ pub(super) fn eval_rows(f: &TestFunction, points: &[f64], values: &mut [f64]) {
             n,
         };
         chunk_values(f, cols, &mut acc[..n], out);
+    }
+}
+
+/// The scratch [`eval_rows`] uses for blocks of [`MAX_CHUNK`] points in `d` dimensions: the
+/// columns and a sum per point (and at least the `d` doubles a bad point is left in).
+pub(super) fn scratch_len(d: usize) -> usize {
+    if d > CHUNK_VALUES {
+        d
+    } else {
+        (CHUNK_VALUES / d).min(MAX_CHUNK) * (d + 1)
     }
 }
 
@@ -106,7 +116,7 @@ fn chunk_values(f: &TestFunction, cols: Columns<'_>, acc: &mut [f64], out: &mut 
     let (a, u) = (f.a(), f.u());
     match f.family() {
         Family::Oscillatory => {
-            sum_terms(cols, acc, |j, x| x * a[j]);
+            sum_terms(cols, acc, |j| a[j], |a, x| x * a);
             let phase = 2.0 * PI * u[0];
             for (v, &s) in out.iter_mut().zip(acc.iter()) {
                 *v = (phase + s).cos();
@@ -128,26 +138,31 @@ fn chunk_values(f: &TestFunction, cols: Columns<'_>, acc: &mut [f64], out: &mut 
             }
         }
         Family::CornerPeak => {
-            sum_terms(cols, acc, |j, x| x * a[j]);
+            sum_terms(cols, acc, |j| a[j], |a, x| x * a);
             let power = -(a.len() as i32 + 1);
             for (v, &s) in out.iter_mut().zip(acc.iter()) {
                 *v = (1.0 + s).powi(power);
             }
         }
         Family::Gaussian => {
-            sum_terms(cols, acc, |j, x| a[j] * a[j] * ((x - u[j]) * (x - u[j])));
+            sum_terms(
+                cols,
+                acc,
+                |j| (a[j], u[j]),
+                |(a, u), x| a * a * ((x - u) * (x - u)),
+            );
             for (v, &s) in out.iter_mut().zip(acc.iter()) {
                 *v = (-s).exp();
             }
         }
         Family::Continuous => {
-            sum_terms(cols, acc, |j, x| a[j] * (x - u[j]).abs());
+            sum_terms(cols, acc, |j| (a[j], u[j]), |(a, u), x| a * (x - u).abs());
             for (v, &s) in out.iter_mut().zip(acc.iter()) {
                 *v = (-s).exp();
             }
         }
         Family::Discontinuous => {
-            sum_terms(cols, acc, |j, x| x * a[j]);
+            sum_terms(cols, acc, |j| a[j], |a, x| x * a);
             let second = (a.len() > 1).then(|| cols.axis(1));
             for (p, (v, &s)) in out.iter_mut().zip(acc.iter()).enumerate() {
                 let outside = cols.axis(0)[p] > u[0] || second.is_some_and(|x1| x1[p] > u[1]);
@@ -178,10 +193,15 @@ fn chunk_values(f: &TestFunction, cols: Columns<'_>, acc: &mut [f64], out: &mut 
             let norm: f64 = a.iter().map(|a| a / PI.sqrt()).product();
             for peak in 0..RIDGE_PEAKS {
                 let t = ridge_offset(peak);
-                sum_terms(cols, acc, |j, x| {
-                    let z = a[j] * (x - u[j] - t);
-                    z * z
-                });
+                sum_terms(
+                    cols,
+                    acc,
+                    |j| (a[j], u[j]),
+                    |(a, u), x| {
+                        let z = a * (x - u - t);
+                        z * z
+                    },
+                );
                 if peak == 0 {
                     for (v, &r2) in out.iter_mut().zip(acc.iter()) {
                         *v = (-r2).exp();
@@ -199,17 +219,27 @@ fn chunk_values(f: &TestFunction, cols: Columns<'_>, acc: &mut [f64], out: &mut 
     }
 }
 
-/// `acc[p] = Σⱼ term(j, xⱼ)` for every point `p` of `cols`, axis 0 first, the sum starting
-/// from the first term (as `Iterator::sum` does: `−0 + t = t`), one column at a time.
+/// `acc[p] = Σⱼ term(coef(j), xⱼ)` for every point `p` of `cols`, axis 0 first, the sum
+/// starting from the first term (as `Iterator::sum` does: `−0 + t = t`), one column at a time
+/// with the axis's coefficients taken out of the loop.
 #[inline(always)]
-fn sum_terms(cols: Columns<'_>, acc: &mut [f64], term: impl Fn(usize, f64) -> f64) {
+fn sum_terms<C: Copy>(
+    cols: Columns<'_>,
+    acc: &mut [f64],
+    coef: impl Fn(usize) -> C,
+    term: impl Fn(C, f64) -> f64,
+) {
     let d = cols.values.len() / cols.n.max(1);
-    for (s, &x) in acc.iter_mut().zip(cols.axis(0)) {
-        *s = term(0, x);
-    }
-    for j in 1..d {
-        for (s, &x) in acc.iter_mut().zip(cols.axis(j)) {
-            *s += term(j, x);
+    for (j, column) in cols.values.chunks_exact(cols.n.max(1)).take(d).enumerate() {
+        let c = coef(j);
+        if j == 0 {
+            for (s, &x) in acc.iter_mut().zip(column) {
+                *s = term(c, x);
+            }
+        } else {
+            for (s, &x) in acc.iter_mut().zip(column) {
+                *s += term(c, x);
+            }
         }
     }
 }
@@ -250,7 +280,8 @@ mod tests {
                 for len in [1, 5, 17, n].into_iter().filter(|&len| len <= n) {
                     let block = &points[..len * dim];
                     let mut values = vec![f64::NAN; len];
-                    eval_rows(&f, block, &mut values);
+                    let mut scratch = vec![0.0; scratch_len(dim)];
+                    eval_rows(&f, block, &mut scratch, &mut values);
                     for (x, v) in block.chunks_exact(dim).zip(&values) {
                         let one = f.eval(x);
                         assert_eq!(

@@ -87,18 +87,14 @@ pub fn normal_quantile(p: f64) -> f64 {
     "x86_64+avx2+avx+fma"
 ))]
 pub fn normal_quantiles(ps: &[f64], out: &mut [f64]) {
-    let mut tails = false;
     for (&p, x) in ps.iter().zip(out.iter_mut()) {
         let q = p - 0.5;
         let r = 0.180625 - q * q;
         *x = q * poly(&CENTRE_NUM, r) / poly(&CENTRE_DEN, r);
-        tails |= !(q.abs() <= 0.425);
     }
-    if tails {
-        for (&p, x) in ps.iter().zip(out.iter_mut()) {
-            if !((p - 0.5).abs() <= 0.425) {
-                *x = normal_quantile(p);
-            }
+    for (&p, x) in ps.iter().zip(out.iter_mut()) {
+        if (p - 0.5).abs() > 0.425 || p.is_nan() {
+            *x = normal_quantile(p);
         }
     }
 }

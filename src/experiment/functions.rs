@@ -184,6 +184,8 @@ pub struct TestFunction {
     u: Vec<f64>,
     /// π^{d/2} for Keister.
     pub(super) scale: f64,
+    /// The exact integral, computed once (Keister's is a quadrature of 1536 nodes).
+    exact: Option<f64>,
 }
 
 /// `v` with one entry per dimension: a single value is repeated.
@@ -255,12 +257,13 @@ impl TestFunction {
             a,
             u,
             scale: PI.powf(dim as f64 / 2.0),
+            exact: None,
         };
-        match f.exact() {
+        match f.compute_exact() {
             Some(value) if !value.is_finite() => {
                 Err(FunctionError::NoFiniteIntegral { family, value })
             }
-            _ => Ok(f),
+            exact => Ok(TestFunction { exact, ..f }),
         }
     }
 
@@ -380,6 +383,11 @@ impl TestFunction {
     /// The exact integral over `[0, 1]^d`; `None` for the corner peak above 20 dimensions or
     /// with small `a`, where its `2^d`-term alternating sum loses its precision.
     pub fn exact(&self) -> Option<f64> {
+        self.exact
+    }
+
+    /// [`exact`](Self::exact), computed.
+    fn compute_exact(&self) -> Option<f64> {
         let (a, u) = (&self.a, &self.u);
         let d = self.dim();
         let per = |g: &dyn Fn(f64, f64) -> f64| a.iter().zip(u).map(|(&a, &u)| g(a, u)).product();

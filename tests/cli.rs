@@ -647,3 +647,29 @@ fn render_writes_images_and_reports_json() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Each command's `--samples` default is its own (`EstimateArgs<N>` for its `N`): clap's derive
+/// caches a `default_value_t` in a static shared by every `N`, so before the subcommands were
+/// built lazily (only the one named) `integrate` and `irradiance` took `pi`'s 2^20.
+#[test]
+fn each_command_has_its_own_default_sample_count() {
+    for (args, samples) in [
+        (
+            &["integrate", "--function", "gaussian", "--dim", "1"][..],
+            4096,
+        ),
+        (&["pi"][..], 1 << 20),
+        (&["irradiance", "--light", "sky"][..], 1 << 16),
+    ] {
+        let o = mcint(&[args, &["--json", "--threads", "1"]].concat(), None);
+        assert!(o.status.success(), "{args:?}");
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(v["samples"], samples, "{args:?}");
+        let help = mcint(&[args[0], "--help"], None);
+        assert!(
+            stdout(&help).contains(&format!("[default: {samples}]")),
+            "{}",
+            stdout(&help)
+        );
+    }
+}

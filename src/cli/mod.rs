@@ -43,32 +43,89 @@ pub struct Cli {
     command: Command,
 }
 
+// Deferred: only the subcommand named on the command line has its options built (clap's
+// `Command::defer`), so a command pays for parsing its own options, not every command's.
 #[derive(Debug, Subcommand)]
+#[command(defer = true)]
 enum Command {
     /// Write a point set as CSV (one point per line) or JSON.
-    Points(points::Args),
+    Points(Opts<points::Args>),
     /// A discrepancy of a point set (scipy.stats.qmc.discrepancy's definitions).
-    Discrepancy(discrepancy::Args),
+    Discrepancy(Opts<discrepancy::Args>),
     /// Estimate π from the fraction of points of the unit square inside the quarter circle.
-    Pi(pi::Args),
+    Pi(Opts<pi::Args>),
     /// Integrate a test function with a closed-form answer over the unit cube.
-    Integrate(integrate::Args),
+    Integrate(Opts<integrate::Args>),
     /// Irradiance E(p, n) = ∫ L cos θ dω from one light, by a sampling strategy.
-    Irradiance(irradiance::Args),
+    Irradiance(Opts<irradiance::Args>),
     /// Combine partial results written by `integrate --state-out`.
-    Merge(merge::Args),
+    Merge(Opts<merge::Args>),
     /// Build a rank-1 lattice generating vector by the fast CBC construction (LDData text).
-    LatticeVector(lattice::VectorArgs),
+    LatticeVector(Opts<lattice::VectorArgs>),
     /// Convergence study: RMSE against N per sampler, fitted slopes, a log-log plot.
-    Converge(converge::Args),
+    Converge(Opts<converge::Args>),
     /// Variance table: every sampler and variance-reduction method at equal cost.
-    Variance(variance::Args),
+    Variance(Opts<variance::Args>),
     /// Render a scene with the path tracer.
-    Render(render::Args),
+    Render(Opts<render::Args>),
     /// The tour: every sampler on π, written under an output folder.
-    Demo(demo::Args),
+    Demo(Opts<demo::Args>),
     /// Measure throughput on this machine in a few seconds.
-    Bench(bench::Args),
+    Bench(Opts<bench::Args>),
+}
+
+/// A subcommand's options, every one that takes a value reading a negative number as its value
+/// (so `--samples -1` is refused by `--samples`'s own parser, naming it) rather than as an
+/// unknown flag; set when the subcommand's options are built, which is only for the one named.
+#[derive(Debug)]
+pub struct Opts<T>(T);
+
+/// `command` with `T`'s options added, every one that takes a value allowing negative numbers,
+/// and the subcommand's own description kept (a flattened group's doc comment would replace
+/// it, the options being added after the description when deferred).
+fn with_options(command: clap::Command, add: fn(clap::Command) -> clap::Command) -> clap::Command {
+    let (about, long_about) = (
+        command.get_about().cloned(),
+        command.get_long_about().cloned(),
+    );
+    let mut command = add(command);
+    if let Some(about) = about {
+        command = command.about(about);
+    }
+    if let Some(long_about) = long_about {
+        command = command.long_about(long_about);
+    }
+    command.mut_args(|arg| {
+        if arg.get_action().takes_values() {
+            arg.allow_negative_numbers(true)
+        } else {
+            arg
+        }
+    })
+}
+
+impl<T: clap::Args> clap::Args for Opts<T> {
+    fn augment_args(command: clap::Command) -> clap::Command {
+        with_options(command, T::augment_args)
+    }
+
+    fn augment_args_for_update(command: clap::Command) -> clap::Command {
+        with_options(command, T::augment_args_for_update)
+    }
+
+    fn group_id() -> Option<clap::Id> {
+        T::group_id()
+    }
+}
+
+impl<T: clap::FromArgMatches> clap::FromArgMatches for Opts<T> {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        T::from_arg_matches(matches).map(Opts)
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        self.0.update_from_arg_matches(matches)
+    }
 }
 
 /// The most worker threads accepted, per core: more only adds scheduling overhead.
@@ -78,18 +135,8 @@ const THREADS_PER_CORE: usize = 8;
 /// given on it (not defaulted), so that options which do not apply can be refused.
 pub fn parse() -> Result<(Cli, Vec<String>), clap::Error> {
     use clap::{CommandFactory, FromArgMatches};
-    // A negative number is read as the value of the option before it (so `--samples -1` is
-    // refused by `--samples`'s own parser, naming it), not as an unknown flag.
-    let command = Cli::command().mut_subcommands(|sub| {
-        sub.mut_args(|arg| {
-            if arg.get_action().takes_values() {
-                arg.allow_negative_numbers(true)
-            } else {
-                arg
-            }
-        })
-    });
-    let matches = command.try_get_matches()?;
+    // Negative numbers: see [`Opts`].
+    let matches = Cli::command().try_get_matches()?;
     let cli = Cli::from_arg_matches(&matches)?;
     let given = matches
         .subcommand()
@@ -110,18 +157,18 @@ pub fn run(cli: Cli, given: &[String]) -> CliResult {
     start_threads(cli.threads)?;
     let quiet = cli.quiet;
     match cli.command {
-        Command::Points(a) => points::run(a),
-        Command::Discrepancy(a) => discrepancy::run(a),
-        Command::Pi(a) => pi::run(a, given),
-        Command::Integrate(a) => integrate::run(a, given),
-        Command::Merge(a) => merge::run(a),
-        Command::LatticeVector(a) => lattice::run_vector(a),
-        Command::Irradiance(a) => irradiance::run(a, given),
-        Command::Converge(a) => converge::run(a, given, quiet),
-        Command::Variance(a) => variance::run(a, given),
-        Command::Render(a) => render::run(a, quiet),
-        Command::Demo(a) => demo::run(a, quiet),
-        Command::Bench(a) => bench::run(a, quiet),
+        Command::Points(Opts(a)) => points::run(a),
+        Command::Discrepancy(Opts(a)) => discrepancy::run(a),
+        Command::Pi(Opts(a)) => pi::run(a, given),
+        Command::Integrate(Opts(a)) => integrate::run(a, given),
+        Command::Merge(Opts(a)) => merge::run(a),
+        Command::LatticeVector(Opts(a)) => lattice::run_vector(a),
+        Command::Irradiance(Opts(a)) => irradiance::run(a, given),
+        Command::Converge(Opts(a)) => converge::run(a, given, quiet),
+        Command::Variance(Opts(a)) => variance::run(a, given),
+        Command::Render(Opts(a)) => render::run(a, quiet),
+        Command::Demo(Opts(a)) => demo::run(a, quiet),
+        Command::Bench(Opts(a)) => bench::run(a, quiet),
     }
 }
 

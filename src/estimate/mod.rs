@@ -45,6 +45,7 @@ pub use mean_var::MeanVar;
 pub use mis::{Heuristic, MAX_PROPOSALS, Mis};
 pub use options::{Configure, RunOptions};
 pub use periodize::{Periodization, Periodized};
+#[cfg(feature = "experiment")]
 pub(crate) use point_estimator::first_non_finite;
 pub use point_estimator::{BadSample, FnIntegrand, ImportanceSampled, PointEstimator};
 pub use product::{Marginal, ProductProposal};

@@ -712,7 +712,9 @@ impl CubeSums {
         for (((shift, s1), s2), &o) in sums.zip(out) {
             let v = jac * o;
             if first {
-                *shift = v;
+                // The sums start here rather than in `next`: no clearing of a hypercube's
+                // sums (a call to memset for each) before its first point.
+                (*shift, *s1, *s2) = (v, 0.0, 0.0);
             }
             let dv = v - *shift;
             *s1 += dv;
@@ -730,12 +732,10 @@ impl CubeSums {
         )
     }
 
-    /// Starts the next hypercube.
+    /// Starts the next hypercube (its sums start at its first point, in [`add`](Self::add)).
     fn next(&mut self) {
         self.index += 1;
         self.seen = 0;
-        self.sum1.fill(0.0);
-        self.sum2.fill(0.0);
     }
 }
 

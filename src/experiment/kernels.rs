@@ -22,8 +22,9 @@ const CHUNK_VALUES: usize = 4096;
 const MAX_CHUNK: usize = crate::estimate::BLOCK;
 
 /// A test function is a point estimator on the unit cube, `g(u) = f(u)`, whose blocks are
-/// evaluated a column at a time (this module's kernels): the same bits as [`TestFunction::eval`] point by point (and as
-/// `FnIntegrand::new(d, |x| f.eval(x))`), a non-finite value a bad point.
+/// evaluated a column at a time (this module's kernels): the same bits as
+/// [`TestFunction::eval`] point by point (and as `FnIntegrand::new(d, |x| f.eval(x))`), a
+/// non-finite value a bad point.
 impl PointEstimator for TestFunction {
     fn dim(&self) -> usize {
         TestFunction::dim(self)

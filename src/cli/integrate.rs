@@ -9,7 +9,7 @@ use super::report::Report;
 use super::tolerance::{StoppedReport, ToleranceArgs};
 use super::{CliResult, Invocation};
 use mcint::estimate::Configure;
-use mcint::estimate::{BoxDomain, ImportanceSampled, NonFinitePolicy, PointEstimator};
+use mcint::estimate::{NonFinitePolicy, PointEstimator};
 use mcint::experiment::functions::Family;
 use mcint::experiment::state::{IntegralProblem, IntegralState};
 use std::path::PathBuf;
@@ -98,8 +98,6 @@ pub fn run(mut args: Args, inv: &Invocation) -> CliResult {
         }
     };
     let f = args.params.function(family)?;
-    let cube = BoxDomain::unit(f.dim())?;
-    let est = ImportanceSampled::new(|x: &[f64], out: &mut [f64]| out[0] = f.eval(x), 1, &cube);
     let problem = Problem {
         dim: f.dim(),
         exact: f.exact(),
@@ -114,7 +112,8 @@ pub fn run(mut args: Args, inv: &Invocation) -> CliResult {
             scramble: args.estimate.design.scramble(),
         }),
     };
-    integrate(&est, problem, &args, (inv, parts_state), start)
+    // A test function is its own estimator on the unit cube, evaluated a block at a time.
+    integrate(&f, problem, &args, (inv, parts_state), start)
 }
 
 /// `est` by the method, design and stopping rule `args` ask for, printed.

@@ -157,12 +157,12 @@ impl Command {
     /// The distribution options of a command that has them.
     fn distribute_mut(&mut self) -> Option<&mut super::distribute::DistributeArgs> {
         match self {
-            Command::Integrate(a) => Some(&mut a.distribute),
-            Command::Pi(a) => Some(&mut a.distribute),
-            Command::Irradiance(a) => Some(&mut a.distribute),
-            Command::Converge(a) => Some(&mut a.distribute),
-            Command::Variance(a) => Some(&mut a.distribute),
-            Command::Render(a) => Some(&mut a.distribute),
+            Command::Integrate(super::Opts(a)) => Some(&mut a.distribute),
+            Command::Pi(super::Opts(a)) => Some(&mut a.distribute),
+            Command::Irradiance(super::Opts(a)) => Some(&mut a.distribute),
+            Command::Converge(super::Opts(a)) => Some(&mut a.distribute),
+            Command::Variance(super::Opts(a)) => Some(&mut a.distribute),
+            Command::Render(super::Opts(a)) => Some(&mut a.distribute),
             _ => None,
         }
     }

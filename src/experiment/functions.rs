@@ -183,7 +183,9 @@ pub struct TestFunction {
     a: Vec<f64>,
     u: Vec<f64>,
     /// π^{d/2} for Keister.
-    scale: f64,
+    pub(super) scale: f64,
+    /// The exact integral, computed once (Keister's is a quadrature of 1536 nodes).
+    exact: Option<f64>,
 }
 
 /// `v` with one entry per dimension: a single value is repeated.
@@ -255,12 +257,13 @@ impl TestFunction {
             a,
             u,
             scale: PI.powf(dim as f64 / 2.0),
+            exact: None,
         };
-        match f.exact() {
+        match f.compute_exact() {
             Some(value) if !value.is_finite() => {
                 Err(FunctionError::NoFiniteIntegral { family, value })
             }
-            _ => Ok(f),
+            exact => Ok(TestFunction { exact, ..f }),
         }
     }
 
@@ -382,6 +385,11 @@ impl TestFunction {
     /// dimensions) a 1-D quadrature of its Laplace transform, up to 1000 dimensions
     /// (`None` above).
     pub fn exact(&self) -> Option<f64> {
+        self.exact
+    }
+
+    /// [`exact`](Self::exact), computed.
+    fn compute_exact(&self) -> Option<f64> {
         let (a, u) = (&self.a, &self.u);
         let d = self.dim();
         let per = |g: &dyn Fn(f64, f64) -> f64| a.iter().zip(u).map(|(&a, &u)| g(a, u)).product();
@@ -461,7 +469,7 @@ impl TestFunction {
 }
 
 /// The offset of the ridge's Gaussian `j` from its centre along every axis.
-fn ridge_offset(j: usize) -> f64 {
+pub(super) fn ridge_offset(j: usize) -> f64 {
     0.5 * (j as f64 / (RIDGE_PEAKS - 1) as f64 - 0.5)
 }
 

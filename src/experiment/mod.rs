@@ -15,6 +15,7 @@ pub mod functions;
 pub mod genz;
 pub mod instances;
 pub mod irradiance;
+mod kernels;
 pub mod peak;
 pub mod pi;
 pub mod problem;

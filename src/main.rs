@@ -47,10 +47,12 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // Under MPI every rank fails alike; rank 0 alone says so.
+            let status = cli::exit_status(e.as_ref());
             if cli::is_root() {
-                eprintln!("error: {e}");
+                // Status 3 is a merge of a run not done yet, not an error.
+                eprintln!("{}: {e}", if status == 3 { "not done" } else { "error" });
             }
-            ExitCode::from(cli::exit_status(e.as_ref()))
+            ExitCode::from(status)
         }
     }
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// The library's modules, lowest first: core utilities, the core (samplers, warps, estimators,
 /// discrepancies), then geometry → light → render → experiment → plot.
-const ORDER: [&str; 16] = [
+const ORDER: [&str; 17] = [
     "hash",
     "name",
     "memory",

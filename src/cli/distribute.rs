@@ -14,15 +14,17 @@ const MAX_CHECKPOINT_SECONDS: f64 = 1e9;
 /// Where a run's blocks are computed and what is kept of them.
 #[derive(Debug, clap::Args)]
 pub struct DistributeArgs {
-    /// Compute only shard K of N (1 ≤ K ≤ N) of the run's blocks and write them to --state-out;
-    /// `mcint merge` of the N states gives the unsharded run's result, bit for bit.
+    /// Compute only shard K of N (1 ≤ K ≤ N) of the run's blocks, kept in --state-out FILE or in
+    /// the --checkpoint/--resume folder; `mcint merge` of the N shards' records gives the
+    /// unsharded run's result, bit for bit (a shard that finds the run complete prints it).
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
     /// Write the run's state here: with --shard, the shard's blocks, for `mcint merge`.
     #[arg(long, value_name = "FILE")]
     pub state_out: Option<PathBuf>,
-    /// Write checkpoints of finished blocks into DIR, an existing empty folder, every
-    /// --checkpoint-every seconds and when the run ends.
+    /// Write checkpoints of finished blocks into DIR, an existing folder that holds no
+    /// checkpoint, every --checkpoint-every seconds and when the run ends (one file per
+    /// process: local.json, rank-R.json, with -shard-K-of-N for a shard).
     #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     checkpoint: Option<PathBuf>,
     /// Resume the run checkpointed in DIR, an existing folder (the same arguments; threads,
@@ -133,7 +135,7 @@ impl DistributeArgs {
         if let Some(shard) = self.shard {
             if self.state_out.is_none() && self.checkpoint.is_none() && self.resume.is_none() {
                 return Err(format!(
-                    "--shard {shard}: a shard's blocks must be kept for `mcint merge`; add --state-out FILE"
+                    "--shard {shard}: a shard's blocks must be kept for `mcint merge`; add --state-out FILE, or --resume DIR (a folder the shards share)"
                 )
                 .into());
             }
@@ -153,11 +155,12 @@ impl DistributeArgs {
             // An empty folder starts the run: the first round of shards of a run of several
             // steps, each resuming from the folder the others write to.
             let records = Checkpoint::records_in(dir).map_err(|e| format!("--resume: {e}"))?;
+            // The checkpoint first: a record at its path is this process's own.
+            exec = exec.checkpoint(checkpoint(dir, "--resume")?);
             for (path, record) in records {
                 exec.resume_from(record, &path)
                     .map_err(|e| format!("--resume: {e}"))?;
             }
-            exec = exec.checkpoint(checkpoint(dir, "--resume")?);
         }
         if let Some(dir) = &self.checkpoint {
             let c = checkpoint(dir, "--checkpoint")?;
@@ -185,7 +188,11 @@ impl DistributeArgs {
                 if exec.is_root()
                     && let Some(path) = &self.state_out
                 {
-                    exec.record().write(path)?;
+                    // A shard's state: its own blocks; a whole run's: every block.
+                    match self.shard {
+                        Some(_) => exec.own_record().write(path)?,
+                        None => exec.record().write(path)?,
+                    }
                 }
                 return Ok(exec.is_root().then_some(t));
             }
@@ -197,7 +204,7 @@ impl DistributeArgs {
         if !exec.is_root() {
             return Ok(None);
         }
-        let record = exec.record();
+        let record = exec.own_record();
         if let Some(path) = &self.state_out {
             record.write(path)?;
         }
@@ -211,10 +218,11 @@ impl DistributeArgs {
             println!("{}", serde_json::to_string(&done)?);
         } else {
             println!(
-                "shard {}: step {} done, {} blocks known{}; `mcint merge` the shards' states",
+                "shard {}: its share of step {} is done ({} block{} in its record{}); `mcint merge` the shards' records",
                 done.shard,
                 done.step,
                 done.blocks_known,
+                if done.blocks_known == 1 { "" } else { "s" },
                 self.state_out
                     .as_ref()
                     .map_or(String::new(), |p| format!(", written to {}", p.display()))

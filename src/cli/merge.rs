@@ -5,16 +5,17 @@ use super::args::JsonArg;
 use super::report::Report;
 use super::{CliResult, Command};
 use mcint::experiment::state::{IntegralState, MAX_STATE_BYTES, Merger, StateError};
-use mcint::work::{MAX_RECORD_BYTES, Record, WorkError};
+use mcint::work::{Checkpoint, MAX_RECORD_BYTES, Record, WorkError};
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// State files written by `--state-out`: parts of `mcint integrate` with different seeds
-    /// (two or more), or the shards of one run (`--shard K/N`; all N, or with --state-out,
-    /// those there are).
+    /// (two or more), or the records of one run's shards or checkpoints (files, or folders
+    /// holding them). Exit status 3: the records lack blocks; run the missing shards and merge
+    /// again.
     #[arg(required = true, num_args = 1.., value_name = "PART")]
     parts: Vec<PathBuf>,
     #[command(flatten)]
@@ -23,8 +24,8 @@ pub struct Args {
     /// instead of where the run named.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Shards: write the shards' blocks merged into one state here, whether or not the run is
-    /// complete (a run of several steps goes on from it: `--resume` a folder holding it).
+    /// Shards: write the records merged into one here, whether or not the run is complete
+    /// (shards of a run of several steps go on from a folder holding it, with --resume).
     #[arg(long, value_name = "FILE")]
     state_out: Option<PathBuf>,
 }
@@ -45,15 +46,19 @@ struct Merged {
 
 pub fn run(args: Args, quiet: bool) -> CliResult {
     let first = &args.parts[0];
-    // The smaller limit first: a parts state is at most MAX_STATE_BYTES.
-    let head = mcint::io::read_input_text(first, MAX_RECORD_BYTES.max(MAX_STATE_BYTES))?;
-    if Record::is_record(&head) {
+    if first.is_dir() || is_record(first)? {
         return merge_shards(args, quiet);
     }
     if args.out.is_some() || args.state_out.is_some() {
         return Err("--out and --state-out apply to merging shards; parts of different seeds merge into a printed result: leave them out".into());
     }
     merge_parts(args)
+}
+
+/// Whether `path` holds a shard's or a checkpoint's record (else a state of independent parts).
+fn is_record(path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
+    let text = mcint::io::read_input_text(path, MAX_RECORD_BYTES.max(MAX_STATE_BYTES))?;
+    Ok(Record::is_record(&text))
 }
 
 /// Parts of different seeds: their evidence pooled.
@@ -70,6 +75,14 @@ fn merge_parts(args: Args) -> CliResult {
     let first = IntegralState::read(first_path)?;
     let mut merger = Merger::new(first_path.clone(), &first)?;
     for path in rest {
+        if path.is_dir() || is_record(path)? {
+            return Err(format!(
+                "{} is a shard's or a checkpoint's record, {} a state of independent parts (integrate --state-out with its own seed): merge each kind on its own",
+                path.display(),
+                first_path.display()
+            )
+            .into());
+        }
         merger.add(path.clone(), &IntegralState::parse(path)?)?;
     }
     let parts = merger.parts();
@@ -97,15 +110,35 @@ fn merge_parts(args: Args) -> CliResult {
 
 /// The shards of one run: the run finished from their blocks, as the unsharded run prints it.
 fn merge_shards(args: Args, quiet: bool) -> CliResult {
-    let mut merged: Option<Record> = None;
+    // Folders stand for the records in them (a checkpoint folder, the shards' shared folder).
+    let mut records = Vec::new();
     for path in &args.parts {
-        let record = Record::read(path)?;
-        match &mut merged {
-            None => merged = Some(record),
-            Some(m) => m.absorb(record, path)?,
+        if path.is_dir() {
+            records.extend(Checkpoint::records_in(path)?);
+        } else if is_record(path)? {
+            records.push((path.clone(), Record::read(path)?));
+        } else {
+            return Err(format!(
+                "{} is a state of independent parts (integrate --state-out with its own seed), not a shard's record: merge each kind on its own",
+                path.display()
+            )
+            .into());
         }
     }
-    let merged = merged.expect("at least one part");
+    let mut merged: Option<Record> = None;
+    for (path, record) in records {
+        match &mut merged {
+            None => merged = Some(record),
+            Some(m) => m.absorb(record, &path)?,
+        }
+    }
+    let Some(merged) = merged else {
+        return Err(Box::new(Unfinished(format!(
+            "{} holds no records yet: run the shards",
+            args.parts[0].display()
+        ))));
+    };
+    let missing = missing_blocks(&merged);
     if let Some(path) = &args.state_out {
         super::output::check_distinct(&[("--state-out", path)])?;
         merged.write(path)?;
@@ -140,9 +173,46 @@ fn merge_shards(args: Args, quiet: bool) -> CliResult {
     };
     distribute.replay = Some(merged);
     match super::dispatch(command, &inv, quiet) {
-        Err(e) if is_incomplete(e.as_ref()) => Err(Box::new(Unfinished(e.to_string()))),
+        Err(e) if is_incomplete(e.as_ref()) => Err(Box::new(Unfinished(format!(
+            "{e}{}",
+            missing.map_or(String::new(), |m| format!(" (missing: {m})"))
+        )))),
         other => other,
     }
+}
+
+/// The first step of `record` with blocks missing, and those blocks as ranges: `step 3,
+/// blocks 0–255, 512–767 of 1024`.
+fn missing_blocks(record: &Record) -> Option<String> {
+    let (s, step) = record
+        .steps
+        .iter()
+        .enumerate()
+        .find(|(_, st)| st.blocks.len() < st.count)?;
+    let mut ranges = Vec::new();
+    let mut i = 0;
+    while i < step.count {
+        if step.blocks.contains_key(&i) {
+            i += 1;
+            continue;
+        }
+        let a = i;
+        while i < step.count && !step.blocks.contains_key(&i) {
+            i += 1;
+        }
+        ranges.push(if i - a == 1 {
+            a.to_string()
+        } else {
+            format!("{a}–{}", i - 1)
+        });
+    }
+    let shown: Vec<String> = ranges.iter().take(8).cloned().collect();
+    let more = if ranges.len() > 8 { ", …" } else { "" };
+    Some(format!(
+        "step {s}, blocks {}{more} of {}",
+        shown.join(", "),
+        step.count
+    ))
 }
 
 /// Whether `e` says the records lack blocks.

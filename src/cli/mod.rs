@@ -61,7 +61,8 @@ enum Command {
     Integrate(Opts<integrate::Args>),
     /// Irradiance E(p, n) = ∫ L cos θ dω from one light, by a sampling strategy.
     Irradiance(Opts<irradiance::Args>),
-    /// Combine partial results written by `integrate --state-out`.
+    /// Combine parts of `integrate --state-out` with different seeds, or finish a run from its
+    /// shards' or checkpoints' records (exit status 3: not done, blocks missing).
     Merge(Opts<merge::Args>),
     /// Build a rank-1 lattice generating vector by the fast CBC construction (LDData text).
     LatticeVector(Opts<lattice::VectorArgs>),

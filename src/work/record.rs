@@ -45,7 +45,9 @@ impl RunId {
     /// [`WorkError::OtherRun`].
     pub fn check(&self, recorded: &RunId, path: &Path) -> Result<(), WorkError> {
         let absent = || "(absent)".to_owned();
-        let keys = self.0.keys().chain(recorded.0.keys());
+        // The command and the version first: another command differs in everything.
+        let first = ["command".to_owned(), "version".to_owned()];
+        let keys = first.iter().chain(self.0.keys()).chain(recorded.0.keys());
         for key in keys {
             let (ours, theirs) = (self.0.get(key), recorded.0.get(key));
             if ours != theirs {
@@ -208,6 +210,29 @@ impl Record {
             });
         }
         Ok(s)
+    }
+
+    /// This record with only the blocks `keep(step, index)` keeps (every step, perhaps empty).
+    pub fn only(&self, keep: impl Fn(usize, usize) -> bool) -> Record {
+        Record {
+            format: self.format.clone(),
+            run: self.run.clone(),
+            invocation: self.invocation.clone(),
+            steps: self
+                .steps
+                .iter()
+                .enumerate()
+                .map(|(s, step)| Step {
+                    count: step.count,
+                    blocks: step
+                        .blocks
+                        .iter()
+                        .filter(|(i, _)| keep(s, **i))
+                        .map(|(i, v)| (*i, v.clone()))
+                        .collect(),
+                })
+                .collect(),
+        }
     }
 
     /// Adds the blocks of `other` (read from `path`), which must be a record of the same run

@@ -1,6 +1,7 @@
 //! An executor that remembers: replays known blocks, computes a shard's share, checkpoints.
 
 use super::{BlockResult, Executor, Record, RunId, Shard, WorkError};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -99,6 +100,8 @@ struct Book {
     record: Mutex<Record>,
     /// The bytes of results recorded here (not those read in).
     bytes: Mutex<u64>,
+    /// The blocks this process computed, by (step, index).
+    own: Mutex<BTreeSet<(usize, usize)>>,
     last_save: Mutex<Instant>,
 }
 
@@ -117,6 +120,7 @@ impl<X: Executor> Tracked<X> {
                 file_name,
                 record: Mutex::new(Record::new(run, invocation)),
                 bytes: Mutex::new(0),
+                own: Mutex::new(BTreeSet::new()),
                 last_save: Mutex::new(Instant::now()),
             },
         }
@@ -157,13 +161,33 @@ impl<X: Executor> Tracked<X> {
     ///
     /// # Errors
     /// As for [`Record::absorb`].
+    ///
+    /// A record at this process's own checkpoint path (its earlier checkpoint) counts as its
+    /// own: its blocks stay in the checkpoints and [`own_record`](Self::own_record) it writes.
     pub fn resume_from(&self, record: Record, path: &Path) -> Result<(), WorkError> {
+        let mine = self.book.checkpoint.as_ref().is_some_and(|_| {
+            path.file_name().and_then(|n| n.to_str())
+                == Some(&format!("{}.json", self.book.file_name))
+        });
+        if mine {
+            let mut own = self.book.own.lock().unwrap_or_else(|e| e.into_inner());
+            for (s, step) in record.steps.iter().enumerate() {
+                own.extend(step.blocks.keys().map(|&i| (s, i)));
+            }
+        }
         self.book.lock().absorb(record, path)
     }
 
-    /// The record so far.
+    /// Every block known: those read in and those computed (under MPI, every rank's).
     pub fn record(&self) -> Record {
         self.book.lock().clone()
+    }
+
+    /// The blocks this process computed (and those of its own earlier checkpoint): what its
+    /// checkpoints and a shard's state hold, so that the shards' and ranks' files do not each
+    /// repeat what the others hold.
+    pub fn own_record(&self) -> Record {
+        self.book.own_record(&self.book.lock())
     }
 
     /// Writes the checkpoint (if any) now: at the end of a run.
@@ -187,9 +211,16 @@ impl Book {
     }
 
     /// Writes the checkpoint now.
+    /// The blocks of `record` this process computed.
+    fn own_record(&self, record: &Record) -> Record {
+        let own = self.own.lock().unwrap_or_else(|e| e.into_inner());
+        record.only(|step, index| own.contains(&(step, index)))
+    }
+
     fn save(&self, record: &Record) -> Result<(), WorkError> {
         if let Some(c) = &self.checkpoint {
-            record.write(&c.dir.join(format!("{}.json", self.file_name)))?;
+            self.own_record(record)
+                .write(&c.dir.join(format!("{}.json", self.file_name)))?;
             *self.last_save.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
         }
         Ok(())
@@ -204,6 +235,10 @@ impl Book {
         let mut record = self.lock();
         self.account(value.get().len())?;
         record.steps[step].blocks.insert(index, value);
+        self.own
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert((step, index));
         self.save_if_due(&record)
     }
 
@@ -387,7 +422,7 @@ mod tests {
                         Err(WorkError::Partial { .. }) | Ok(_) => {}
                         Err(e) => panic!("{e}"),
                     }
-                    merged.absorb(shard.record(), Path::new("s")).unwrap();
+                    merged.absorb(shard.own_record(), Path::new("s")).unwrap();
                 }
             };
             assert_eq!(result, whole, "{n} shards");

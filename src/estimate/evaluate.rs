@@ -11,7 +11,7 @@ use super::integrator::NonFinitePolicy;
 use super::mean_var::MeanVar;
 use super::point_estimator::{BadSample, PointEstimator};
 use crate::sampler::Sampler;
-use crate::work::Executor;
+use crate::work::{Executor, WorkError};
 use rayon::prelude::*;
 
 /// Points per parallel task: small enough that a range of `10⁵` points keeps two threads busy,
@@ -106,12 +106,15 @@ pub(crate) fn evaluate_replicates(
         let (range, replicate) = (tree / samplers.len(), tree % samplers.len());
         reduce_chunks(est, &samplers[replicate], ranges[range], (c0, c1), policy)
     })?;
+    for (b, a) in blocks.iter().enumerate() {
+        plan.check(b, a, ranges, samplers.len(), (est.outputs(), policy))?;
+    }
     let mut blocks = blocks.into_iter();
     Ok(ranges
         .iter()
         .map(|&(start, end)| {
             (0..samplers.len())
-                .map(|_| plan.reduce(0, chunk_count(start, end), plan.depth, &mut blocks))
+                .map(|_| plan.reduce(0, chunk_count(start, end), &mut blocks))
                 .collect()
         })
         .collect())
@@ -126,40 +129,45 @@ struct Block {
 }
 
 /// How the work of some ranges of some replicates is cut into blocks: every tree (range ×
-/// replicate, range-major) is cut at the same depth, chosen so that the run has about
-/// [`TARGET_BLOCKS`] blocks (at least one per tree, nodes of at least one chunk).
+/// replicate, range-major) is cut into the nodes of at most `most` chunks whose parents have
+/// more, with `most` chosen from the total so that the run has about [`TARGET_BLOCKS`] blocks of
+/// about equal work (within a factor of two), whatever the ranges' lengths. A shard or rank
+/// given a contiguous run of blocks then gets its share of the work.
 struct Plan {
-    depth: u32,
+    most: u64,
     blocks: Vec<Block>,
 }
 
 /// About how many blocks a run is cut into: enough for a thousand shards or ranks, few enough
 /// that the blocks' results are a small message.
-const TARGET_BLOCKS: usize = 1024;
+const TARGET_BLOCKS: u64 = 1024;
 
 impl Plan {
     fn new(ranges: &[(u64, u64)], replicates: usize) -> Self {
-        let trees = ranges.len() * replicates;
-        let per_tree = TARGET_BLOCKS.div_ceil(trees.max(1));
-        let depth = per_tree.next_power_of_two().trailing_zeros();
+        let total: u64 = ranges
+            .iter()
+            .map(|&(a, b)| chunk_count(a, b).saturating_mul(replicates as u64))
+            .fold(0, u64::saturating_add);
+        let most = total.div_ceil(TARGET_BLOCKS).max(1);
         let mut blocks = Vec::new();
         for (range, &(start, end)) in ranges.iter().enumerate() {
             for replicate in 0..replicates {
                 let tree = range * replicates + replicate;
-                Self::cut(tree, 0, chunk_count(start, end), depth, &mut blocks);
+                Self::cut(tree, 0, chunk_count(start, end), most, &mut blocks);
             }
         }
-        Plan { depth, blocks }
+        Plan { most, blocks }
     }
 
-    /// The nodes of the tree of chunks `c0..c1` at depth `depth`, or its leaves above it.
-    fn cut(tree: usize, c0: u64, c1: u64, depth: u32, out: &mut Vec<Block>) {
-        if depth == 0 || c1 - c0 <= 1 {
+    /// The nodes of the tree of chunks `c0..c1` of at most `most` chunks whose parents have
+    /// more.
+    fn cut(tree: usize, c0: u64, c1: u64, most: u64, out: &mut Vec<Block>) {
+        if c1 - c0 <= most {
             out.push(Block { tree, c0, c1 });
         } else {
             let mid = c0 + (c1 - c0).div_ceil(2);
-            Self::cut(tree, c0, mid, depth - 1, out);
-            Self::cut(tree, mid, c1, depth - 1, out);
+            Self::cut(tree, c0, mid, most, out);
+            Self::cut(tree, mid, c1, most, out);
         }
     }
 
@@ -168,16 +176,50 @@ impl Plan {
         &self,
         c0: u64,
         c1: u64,
-        depth: u32,
         blocks: &mut impl Iterator<Item = Accumulated>,
     ) -> Accumulated {
-        if depth == 0 || c1 - c0 <= 1 {
+        if c1 - c0 <= self.most {
             return blocks.next().expect("one block per node");
         }
         let mid = c0 + (c1 - c0).div_ceil(2);
-        let mut left = self.reduce(c0, mid, depth - 1, blocks);
-        left.merge(&self.reduce(mid, c1, depth - 1, blocks));
+        let mut left = self.reduce(c0, mid, blocks);
+        left.merge(&self.reduce(mid, c1, blocks));
         left
+    }
+
+    /// Checks that block `b`'s result can be this block's: one accumulator per output, each
+    /// holding every point of the block not counted non-finite. A block read from a record
+    /// edited by hand or written by another run is refused, not merged.
+    fn check(
+        &self,
+        b: usize,
+        a: &Accumulated,
+        ranges: &[(u64, u64)],
+        replicates: usize,
+        (k, policy): (usize, NonFinitePolicy),
+    ) -> Result<(), WorkError> {
+        let Block { tree, c0, c1 } = self.blocks[b];
+        let (start, end) = ranges[tree / replicates];
+        let points = chunk_range(start, end, c0).0.min(end)..chunk_range(start, end, c1).0.min(end);
+        let points = points.end - points.start;
+        let fits = a.acc.len() == k
+            && a.nonfinite <= points
+            && (a.nonfinite == 0 || policy == NonFinitePolicy::Drop)
+            && a.acc.iter().all(|m| m.count() == points - a.nonfinite);
+        if fits {
+            Ok(())
+        } else {
+            Err(WorkError::Decode {
+                step: 0,
+                index: b,
+                reason: format!(
+                    "it holds {} outputs of counts {:?} and {} non-finite values, for {k} outputs of a block of {points} points",
+                    a.acc.len(),
+                    a.acc.iter().map(MeanVar::count).collect::<Vec<_>>(),
+                    a.nonfinite
+                ),
+            })
+        }
     }
 }
 

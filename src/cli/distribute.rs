@@ -76,6 +76,14 @@ impl Executor for Transport {
         }
     }
 
+    fn exchange(&self, mine: &[u8]) -> Result<Vec<Vec<u8>>, WorkError> {
+        match self {
+            Transport::Local(l) => l.exchange(mine),
+            #[cfg(feature = "mpi")]
+            Transport::Mpi(m) => m.exchange(mine),
+        }
+    }
+
     fn local_only(&self) -> bool {
         match self {
             Transport::Local(l) => l.local_only(),
@@ -132,6 +140,25 @@ impl DistributeArgs {
             super::output::check_distinct(&[("--state-out", path)])?;
         }
         let mut exec = Tracked::new(Transport::current(), inv.run.clone(), inv.argv.clone());
+        // Under MPI: every rank parsed the same run, or none starts.
+        let runs = exec.exchange(serde_json::to_string(&inv.run)?.as_bytes())?;
+        for (rank, run) in runs.iter().enumerate().skip(1) {
+            let theirs: mcint::work::RunId = serde_json::from_slice(run)?;
+            if let Err(WorkError::OtherRun {
+                key,
+                recorded,
+                given,
+                ..
+            }) = inv.run.check(&theirs, Path::new(""))
+                && exec.is_root()
+            {
+                return Err(WorkError::Disagree {
+                    rank,
+                    reason: format!("{key} is {recorded} there, {given} on rank 0"),
+                }
+                .into());
+            }
+        }
         if let Some(shard) = self.shard {
             if self.state_out.is_none() && self.checkpoint.is_none() && self.resume.is_none() {
                 return Err(format!(

@@ -243,9 +243,21 @@ pub fn exit_status(e: &(dyn Error + 'static)) -> u8 {
 /// Runs the parsed command line.
 pub fn run(cli: Cli, inv: &Invocation) -> CliResult {
     #[cfg(feature = "mpi")]
-    let _universe = start_mpi()?;
-    start_threads(cli.threads)?;
-    dispatch(cli.command, inv, cli.quiet || !is_root())
+    let universe = start_mpi()?;
+    let result = start_threads(cli.threads)
+        .and_then(|()| dispatch(cli.command, inv, cli.quiet || !is_root()));
+    // A rank that fails alone would leave the others waiting in a collective for ever: it says
+    // why and aborts the job (MPI_Abort ends every rank).
+    #[cfg(feature = "mpi")]
+    if let (Err(e), Some(u)) = (&result, &universe) {
+        use mpi::traits::Communicator;
+        let world = u.world();
+        if world.size() > 1 {
+            eprintln!("error: rank {}: {e}", world.rank());
+            world.abort(i32::from(exit_status(e.as_ref())));
+        }
+    }
+    result
 }
 
 /// Whether this process prints: not an MPI rank other than 0.

@@ -129,6 +129,16 @@ pub enum WorkError {
         /// Its error.
         message: String,
     },
+    /// A process of the run runs something else than process 0.
+    #[error(
+        "rank {rank} runs another command line than rank 0: {reason}; every rank must run the same one"
+    )]
+    Disagree {
+        /// The process.
+        rank: usize,
+        /// The first difference.
+        reason: String,
+    },
     /// A message between ranks that is not one this version sends.
     #[error("rank {rank} sent a message that does not decode: {reason}")]
     Message {

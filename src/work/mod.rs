@@ -87,6 +87,16 @@ pub trait Executor {
         self.compute(&todo, f)
     }
 
+    /// Every process's `mine`, in process order (one process: `mine` alone): how processes
+    /// check, before any block, that they run the same thing — processes that disagree would
+    /// merge blocks of different runs.
+    ///
+    /// # Errors
+    /// The transport's.
+    fn exchange(&self, mine: &[u8]) -> Result<Vec<Vec<u8>>, WorkError> {
+        Ok(vec![mine.to_vec()])
+    }
+
     /// Whether every block is computed on this process and nothing is kept of it, so that a
     /// run may write the blocks' results in place rather than have them handed back (the
     /// same bits either way).

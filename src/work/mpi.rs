@@ -115,6 +115,10 @@ impl Mpi {
 }
 
 impl Executor for Mpi {
+    fn exchange(&self, mine: &[u8]) -> Result<Vec<Vec<u8>>, WorkError> {
+        self.all_gather(mine)
+    }
+
     fn compute<T, E, F>(&self, todo: &[usize], f: &F) -> Result<Vec<T>, E>
     where
         T: BlockResult,
@@ -122,6 +126,15 @@ impl Executor for Mpi {
         F: Fn(usize) -> Result<T, E> + Sync,
     {
         let (rank, size) = (self.rank(), self.size());
+        // Every rank must be at the same step of the same run: the steps' sizes agree.
+        let sizes = self.all_gather(&(todo.len() as u64).to_le_bytes())?;
+        if let Some(other) = sizes.iter().position(|s| *s != sizes[0]) {
+            return Err(WorkError::Disagree {
+                rank: other,
+                reason: "its step has another number of blocks".to_owned(),
+            }
+            .into());
+        }
         let piece = Shard::new(rank as u64 + 1, size as u64)
             .expect("a rank is below the size")
             .range(todo.len());

@@ -337,9 +337,11 @@ impl<X: Executor> Executor for Tracked<X> {
             match computed.next_if(|(j, _)| *j == i) {
                 Some((_, t)) => out.push(t),
                 None => {
-                    let value = record
-                        .get(step, i)
-                        .expect("a block not computed is recorded");
+                    let value = record.get(step, i).ok_or(WorkError::Decode {
+                        step,
+                        index: i,
+                        reason: "it was neither computed nor recorded (do the processes run the same command line?)".to_owned(),
+                    })?;
                     let t = T::deserialize(value).map_err(|e| WorkError::Decode {
                         step,
                         index: i,
@@ -351,6 +353,10 @@ impl<X: Executor> Executor for Tracked<X> {
         }
         book.save_if_due(&record)?;
         Ok(out)
+    }
+
+    fn exchange(&self, mine: &[u8]) -> Result<Vec<Vec<u8>>, WorkError> {
+        self.inner.exchange(mine)
     }
 
     fn local_only(&self) -> bool {

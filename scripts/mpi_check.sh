@@ -55,4 +55,21 @@ if [ "$got" == "$expected" ] && [ -f "$work/cp/rank-1.json" ]; then
 else
     echo "FAIL resume: $got"; failed=1
 fi
+# Ranks given different arguments refuse to start (naming the argument), and a rank that fails
+# alone ends the job: neither hangs.
+cat > "$work/differ.sh" <<WRAP
+#!/usr/bin/env bash
+if [ "\${OMPI_COMM_WORLD_RANK:-0}" = 1 ]; then exec "$mcint" "\${@/65536/32768}"; fi
+exec "$mcint" "\$@"
+WRAP
+chmod +x "$work/differ.sh"
+set +e
+said=$(timeout 60 "${mpirun[@]}" -np 2 "$work/differ.sh" --quiet "${args[@]}" --json 2>&1)
+status=$?
+set -e
+if [ $status -ne 0 ] && [ $status -ne 124 ] && grep -q "samples is 32768 there, 65536 on rank 0" <<< "$said"; then
+    echo "refused ranks running different arguments (exit $status)"
+else
+    echo "FAIL ranks with different arguments: exit $status: $said"; failed=1
+fi
 exit $failed

@@ -245,7 +245,15 @@ fn a_killed_run_resumes_from_its_checkpoint() {
         .unwrap();
     let file = cp.join("local.json");
     let start = Instant::now();
-    while !file.exists() {
+    // The checkpoint is written at the start (empty), then as blocks finish: wait for blocks.
+    let blocks_in = |f: &Path| -> usize {
+        std::fs::read_to_string(f)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+            .and_then(|r| r["steps"][0]["blocks"].as_object().map(|b| b.len()))
+            .unwrap_or(0)
+    };
+    while blocks_in(&file) == 0 {
         assert!(
             start.elapsed() < Duration::from_secs(60),
             "no checkpoint written"
@@ -273,6 +281,18 @@ fn a_killed_run_resumes_from_its_checkpoint() {
     other[6] = "2097152";
     let e = one_line_error(&other);
     assert!(e.contains("samples is 4194304 there, 2097152 here"), "{e}");
+    // A file of the user's where a checkpoint would go is refused, and left as it was.
+    let theirs = dir.join("theirs");
+    std::fs::create_dir_all(&theirs).unwrap();
+    std::fs::write(theirs.join("local.json"), "precious\n").unwrap();
+    let mut onto: Vec<&str> = args.to_vec();
+    onto.extend(["--checkpoint", theirs.to_str().unwrap()]);
+    let e = one_line_error(&onto);
+    assert!(e.contains("is not an mcint work record"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(theirs.join("local.json")).unwrap(),
+        "precious\n"
+    );
     // Starting a new run in a folder that holds a checkpoint is refused: nothing is lost.
     let mut again: Vec<&str> = args.to_vec();
     again.extend(["--checkpoint", cp.to_str().unwrap()]);

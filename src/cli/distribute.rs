@@ -10,6 +10,9 @@ use std::time::Duration;
 
 /// The most seconds between checkpoints: about 31 years.
 const MAX_CHECKPOINT_SECONDS: f64 = 1e9;
+/// The fewest: each checkpoint writes the record, so more often makes a run write more than
+/// it computes.
+const MIN_CHECKPOINT_SECONDS: f64 = 0.01;
 
 /// Where a run's blocks are computed and what is kept of them.
 #[derive(Debug, clap::Args)]
@@ -17,7 +20,7 @@ pub struct DistributeArgs {
     /// Compute only shard K of N (1 ≤ K ≤ N) of the run's blocks, kept in --state-out FILE or in
     /// the --checkpoint/--resume folder; `mcint merge` of the N shards' records gives the
     /// unsharded run's result, bit for bit (a shard that finds the run complete prints it).
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     shard: Option<Shard>,
     /// Write the run's state here: with --shard, the shard's blocks, for `mcint merge`.
     #[arg(long, value_name = "FILE")]
@@ -130,9 +133,9 @@ impl DistributeArgs {
     /// The executor these options ask for, every path checked before any computing.
     pub fn executor(&self, inv: &Invocation) -> Result<Exec, Box<dyn Error>> {
         let every = self.checkpoint_every;
-        if !(every > 0.0 && every <= MAX_CHECKPOINT_SECONDS) {
+        if !(MIN_CHECKPOINT_SECONDS..=MAX_CHECKPOINT_SECONDS).contains(&every) {
             return Err(format!(
-                "--checkpoint-every must be a number of seconds in (0, 1e9], got {every}"
+                "--checkpoint-every must be a number of seconds from 0.01 to 1e9, got {every:e}"
             )
             .into());
         }
@@ -197,6 +200,11 @@ impl DistributeArgs {
                 );
             }
             exec = exec.checkpoint(c);
+        }
+        // The first checkpoint now: a folder that cannot be written fails before the work.
+        if let Some(dir) = self.checkpoint.as_ref().or(self.resume.as_ref()) {
+            exec.close()
+                .map_err(|e| format!("checkpoints in {}: {e}", dir.display()))?;
         }
         Ok(exec)
     }

@@ -158,6 +158,19 @@ fn merge_shards(args: Args, quiet: bool) -> CliResult {
         argv.push(format!("--out={}", out.display()));
     }
     let first = &args.parts[0];
+    if args.out.is_some()
+        && !merged
+            .invocation
+            .first()
+            .is_some_and(|c| c == "render" || c == "converge")
+    {
+        return Err(format!(
+            "--out applies to records of render (the image) and converge (the plot); {} records {}: leave --out out",
+            first.display(),
+            merged.invocation.first().map_or("nothing", String::as_str)
+        )
+        .into());
+    }
     let (cli, inv) = super::parse_from(&argv).map_err(|e| {
         let text = e.render().to_string();
         format!(

@@ -56,7 +56,13 @@ impl Checkpoint {
         let mut out = Vec::new();
         for path in paths {
             let text = crate::io::read_input_text(&path, super::MAX_RECORD_BYTES)?;
-            if Record::is_record(&text) {
+            // A file named as the processes name theirs, or that begins as a record does, must
+            // be one: a damaged or foreign file there is refused, never skipped (and later
+            // overwritten). Other JSON files are left alone.
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            let ours = name.starts_with("local") || name.starts_with("rank-");
+            let looks = text.trim_start().starts_with("{\"format\":\"mcint-work");
+            if ours || looks || Record::is_record(&text) {
                 let record = Record::read(&path)?;
                 out.push((path, record));
             }

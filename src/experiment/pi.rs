@@ -111,7 +111,7 @@ pub fn integrate_pi(integrator: &Integrator) -> Result<Integral, IntegrateError>
 }
 
 /// [`integrate_pi`] with its blocks (contiguous runs of chunks of one replicate, about
-/// [`TARGET_BLOCKS`] in all) computed by `exec`: shards, replays, MPI ranks. The counts are
+/// 1024 in all) computed by `exec`: shards, replays, MPI ranks. The counts are
 /// integers, so the result is the same however the blocks are cut; they are cut by the problem
 /// size alone all the same, so that records of one run fit together.
 ///

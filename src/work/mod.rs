@@ -11,7 +11,7 @@
 //! * [`Tracked`] wraps another executor with a [`Record`] of the blocks already known: it
 //!   replays them instead of computing them again (a checkpoint to resume, shards to merge),
 //!   computes only its [`Shard`]'s share, and writes checkpoints as blocks finish;
-//! * [`Mpi`](mpi::Mpi) (feature `mpi`) shares each step's blocks out to the ranks of an MPI
+//! * `mpi::Mpi` (feature `mpi`) shares each step's blocks out to the ranks of an MPI
 //!   communicator and gathers their results on every rank.
 //!
 //! A run with several steps (a run to a tolerance doubles its points; VEGAS iterates) asks its

@@ -35,9 +35,14 @@ fn main() -> ExitCode {
     }));
     // Interrupted: no half-written file stays behind (unnamed temporaries need nothing; named
     // ones, on file systems without them, are removed here). 128 + SIGINT, as a shell reports it.
+    // A run that checkpoints stops at its next block and writes its checkpoint first (a
+    // scheduler's SIGTERM at a time limit loses no finished block); a second signal, or one
+    // with no checkpoint, ends the process at once.
     let _ = ctrlc::set_handler(|| {
-        mcint::io::remove_partial_files();
-        std::process::exit(130);
+        if mcint::work::interrupted() || !mcint::work::interrupt() {
+            mcint::io::remove_partial_files();
+            std::process::exit(130);
+        }
     });
     let (args, invocation) = match cli::parse() {
         Ok(parsed) => parsed,

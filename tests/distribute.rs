@@ -302,6 +302,59 @@ fn a_killed_run_resumes_from_its_checkpoint() {
 }
 
 #[test]
+fn sigterm_writes_the_checkpoint_before_the_run_ends() {
+    let dir = temp_dir("distribute-term");
+    let cp = dir.join("cp");
+    std::fs::create_dir_all(&cp).unwrap();
+    let args = [
+        "integrate",
+        "--function",
+        "gaussian",
+        "--dim",
+        "4",
+        "--samples",
+        "16777216",
+        "--json",
+    ];
+    let expected = result(&mcint(&args, Some("2")), &args);
+    // No periodic checkpoint: what the folder holds after SIGTERM was written on the signal.
+    // The run takes seconds on one thread (2^28 evaluations), the signal comes at 0.3 s.
+    let child = Command::new(env!("CARGO_BIN_EXE_mcint"))
+        .args(args)
+        .args([
+            "--checkpoint",
+            cp.to_str().unwrap(),
+            "--checkpoint-every",
+            "1000",
+        ])
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    let record: Value =
+        serde_json::from_str(&std::fs::read_to_string(cp.join("local.json")).unwrap()).unwrap();
+    let known = record["steps"][0]["blocks"]
+        .as_object()
+        .map_or(0, |b| b.len());
+    assert!(known > 0, "nothing checkpointed on SIGTERM");
+    let mut resumed: Vec<&str> = args.to_vec();
+    resumed.extend(["--resume", cp.to_str().unwrap()]);
+    assert_eq!(result(&mcint(&resumed, Some("2")), &resumed), expected);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
 fn bad_distribution_options_are_refused() {
     let base = ["integrate", "--function", "gaussian"];
     for (extra, says) in [

@@ -235,9 +235,19 @@ impl Invocation {
 }
 
 /// The exit status of a failed command: 3 for a merge of shards that lack blocks (the run is
-/// not done), 2 for any error.
+/// not done), 130 for a run interrupted after writing its checkpoint, 2 for any error.
 pub fn exit_status(e: &(dyn Error + 'static)) -> u8 {
-    if e.is::<merge::Unfinished>() { 3 } else { 2 }
+    if e.is::<merge::Unfinished>() {
+        3
+    } else if matches!(
+        distribute::work_error(e),
+        Some(mcint::work::WorkError::Interrupted)
+    ) {
+        // 128 + SIGINT, as a shell reports an interrupted command.
+        130
+    } else {
+        2
+    }
 }
 
 /// Runs the parsed command line.

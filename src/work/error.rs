@@ -129,6 +129,12 @@ pub enum WorkError {
         /// Its error.
         message: String,
     },
+    /// The run was asked to stop ([`interrupt`](super::interrupt)); its checkpoint holds the
+    /// blocks finished before.
+    #[error(
+        "interrupted; the checkpoint holds every block finished so far: resume with the same arguments"
+    )]
+    Interrupted,
     /// A process of the run runs something else than process 0.
     #[error(
         "rank {rank} runs another command line than rank 0: {reason}; every rank must run the same one"

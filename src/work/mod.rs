@@ -47,6 +47,30 @@ pub use tracked::{Checkpoint, Tracked};
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by [`interrupt`].
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Set once a [`Tracked`] executor writes checkpoints in this process.
+static CHECKPOINTING: AtomicBool = AtomicBool::new(false);
+
+/// Asks every checkpointing run of this process to stop: no new block starts, the blocks
+/// finished so far are written to the checkpoint, and the run ends with
+/// [`WorkError::Interrupted`]. Returns `false` (and asks nothing) when no run checkpoints, so
+/// that a signal handler can end the process at once instead. Safe to call from any thread.
+pub fn interrupt() -> bool {
+    if CHECKPOINTING.load(Ordering::SeqCst) {
+        INTERRUPTED.store(true, Ordering::SeqCst);
+        true
+    } else {
+        false
+    }
+}
+
+/// Whether [`interrupt`] was called.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
 
 /// A block's result: what a run keeps of one block, sent between processes and written to
 /// records as JSON (`serde_json` with exact round trips of `f64`).

@@ -158,6 +158,7 @@ impl<X: Executor> Tracked<X> {
     /// Writes checkpoints.
     #[must_use]
     pub fn checkpoint(mut self, checkpoint: Checkpoint) -> Self {
+        super::CHECKPOINTING.store(true, std::sync::atomic::Ordering::SeqCst);
         self.book.checkpoint = Some(checkpoint);
         self.book.recording = true;
         self
@@ -313,11 +314,24 @@ impl<X: Executor> Executor for Tracked<X> {
             None => missing,
         };
         let noted = |i: usize| -> Result<T, E> {
+            // Asked to stop (SIGTERM, SIGINT): no new block starts.
+            if book.checkpoint.is_some() && super::interrupted() {
+                return Err(WorkError::Interrupted.into());
+            }
             let t = f(i)?;
             book.note(step, i, &t)?;
             Ok(t)
         };
-        let computed = self.inner.compute(&todo, &noted)?;
+        let computed = match self.inner.compute(&todo, &noted) {
+            Ok(c) => c,
+            Err(e) => {
+                // What finished before the stop is kept.
+                if book.checkpoint.is_some() && super::interrupted() {
+                    book.save(&book.lock())?;
+                }
+                return Err(e);
+            }
+        };
         if book.recording {
             // Blocks computed by other processes come back here; record them too.
             let mut record = book.lock();

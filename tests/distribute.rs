@@ -214,45 +214,65 @@ fn pi_and_irradiance() {
     check("irradiance", &["irradiance", "--samples", "4096"]);
 }
 
-#[test]
-fn a_killed_run_resumes_from_its_checkpoint() {
-    let dir = temp_dir("distribute-kill");
-    let cp = dir.join("cp");
-    std::fs::create_dir_all(&cp).unwrap();
-    // About a second of work on one thread, checkpointed every 20 ms.
-    let args = [
+/// `integrate` of the 4-D Gaussian at `samples` points per replicate, as JSON.
+fn gaussian_run(samples: &str) -> [&str; 8] {
+    [
         "integrate",
         "--function",
         "gaussian",
         "--dim",
         "4",
         "--samples",
-        "4194304",
+        samples,
         "--json",
-    ];
-    let expected = result(&mcint(&args, Some("2")), &args);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_mcint"))
+    ]
+}
+
+/// `args` started on one thread, checkpointing into `cp` every `every` seconds.
+fn spawn_checkpointed(args: &[&str], cp: &Path, every: &str) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_mcint"))
         .args(args)
         .args([
             "--checkpoint",
             cp.to_str().unwrap(),
             "--checkpoint-every",
-            "0.02",
+            every,
         ])
         .env("RAYON_NUM_THREADS", "1")
         .stdout(Stdio::null())
+        .stderr(Stdio::piped())
         .spawn()
-        .unwrap();
+        .unwrap()
+}
+
+/// The blocks of step 0 that the record at `f` holds (0 where there is none yet).
+fn blocks_in(f: &Path) -> usize {
+    std::fs::read_to_string(f)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+        .and_then(|r| r["steps"][0]["blocks"].as_object().map(|b| b.len()))
+        .unwrap_or(0)
+}
+
+/// `args` resumed from `cp` on two threads: its result.
+fn resumed(args: &[&str], cp: &Path) -> Value {
+    let mut a: Vec<&str> = args.to_vec();
+    a.extend(["--resume", cp.to_str().unwrap()]);
+    result(&mcint(&a, Some("2")), &a)
+}
+
+#[test]
+fn a_killed_run_resumes_from_its_checkpoint() {
+    let dir = temp_dir("distribute-kill");
+    let cp = dir.join("cp");
+    std::fs::create_dir_all(&cp).unwrap();
+    // About a second of work on one thread, checkpointed every 20 ms.
+    let args = gaussian_run("4194304");
+    let expected = result(&mcint(&args, Some("2")), &args);
+    let mut child = spawn_checkpointed(&args, &cp, "0.02");
     let file = cp.join("local.json");
     let start = Instant::now();
     // The checkpoint is written at the start (empty), then as blocks finish: wait for blocks.
-    let blocks_in = |f: &Path| -> usize {
-        std::fs::read_to_string(f)
-            .ok()
-            .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-            .and_then(|r| r["steps"][0]["blocks"].as_object().map(|b| b.len()))
-            .unwrap_or(0)
-    };
     while blocks_in(&file) == 0 {
         assert!(
             start.elapsed() < Duration::from_secs(60),
@@ -273,9 +293,9 @@ fn a_killed_run_resumes_from_its_checkpoint() {
         known > 0 && known < step["count"].as_u64().unwrap(),
         "{known} blocks checkpointed"
     );
+    assert_eq!(resumed(&args, &cp), expected);
     let mut resumed: Vec<&str> = args.to_vec();
     resumed.extend(["--resume", cp.to_str().unwrap()]);
-    assert_eq!(result(&mcint(&resumed, Some("2")), &resumed), expected);
     // A checkpoint of other arguments is refused, naming the argument.
     let mut other: Vec<&str> = resumed.clone();
     other[6] = "2097152";
@@ -306,32 +326,11 @@ fn sigterm_writes_the_checkpoint_before_the_run_ends() {
     let dir = temp_dir("distribute-term");
     let cp = dir.join("cp");
     std::fs::create_dir_all(&cp).unwrap();
-    let args = [
-        "integrate",
-        "--function",
-        "gaussian",
-        "--dim",
-        "4",
-        "--samples",
-        "16777216",
-        "--json",
-    ];
+    let args = gaussian_run("16777216");
     let expected = result(&mcint(&args, Some("2")), &args);
     // No periodic checkpoint: what the folder holds after SIGTERM was written on the signal.
     // The run takes seconds on one thread (2^28 evaluations), the signal comes at 0.3 s.
-    let child = Command::new(env!("CARGO_BIN_EXE_mcint"))
-        .args(args)
-        .args([
-            "--checkpoint",
-            cp.to_str().unwrap(),
-            "--checkpoint-every",
-            "1000",
-        ])
-        .env("RAYON_NUM_THREADS", "1")
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_checkpointed(&args, &cp, "1000");
     std::thread::sleep(Duration::from_millis(300));
     let killed = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
@@ -342,15 +341,11 @@ fn sigterm_writes_the_checkpoint_before_the_run_ends() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
-    let record: Value =
-        serde_json::from_str(&std::fs::read_to_string(cp.join("local.json")).unwrap()).unwrap();
-    let known = record["steps"][0]["blocks"]
-        .as_object()
-        .map_or(0, |b| b.len());
-    assert!(known > 0, "nothing checkpointed on SIGTERM");
-    let mut resumed: Vec<&str> = args.to_vec();
-    resumed.extend(["--resume", cp.to_str().unwrap()]);
-    assert_eq!(result(&mcint(&resumed, Some("2")), &resumed), expected);
+    assert!(
+        blocks_in(&cp.join("local.json")) > 0,
+        "nothing checkpointed on SIGTERM"
+    );
+    assert_eq!(resumed(&args, &cp), expected);
     std::fs::remove_dir_all(dir).unwrap();
 }
 

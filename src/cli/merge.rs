@@ -57,8 +57,16 @@ pub fn run(args: Args, quiet: bool) -> CliResult {
 
 /// Whether `path` holds a shard's or a checkpoint's record (else a state of independent parts).
 fn is_record(path: &Path) -> Result<bool, Box<dyn std::error::Error>> {
+    Ok(read_record(path)?.is_some())
+}
+
+/// The record `path` holds, read once; `None` for another kind of file.
+fn read_record(path: &Path) -> Result<Option<Record>, Box<dyn std::error::Error>> {
     let text = mcint::io::read_input_text(path, MAX_RECORD_BYTES.max(MAX_STATE_BYTES))?;
-    Ok(Record::is_record(&text))
+    if !Record::is_record(&text) {
+        return Ok(None);
+    }
+    Ok(Some(Record::parse(&text, path)?))
 }
 
 /// Parts of different seeds: their evidence pooled.
@@ -115,8 +123,8 @@ fn merge_shards(args: Args, quiet: bool) -> CliResult {
     for path in &args.parts {
         if path.is_dir() {
             records.extend(Checkpoint::records_in(path)?);
-        } else if is_record(path)? {
-            records.push((path.clone(), Record::read(path)?));
+        } else if let Some(record) = read_record(path)? {
+            records.push((path.clone(), record));
         } else {
             return Err(format!(
                 "{} is a state of independent parts (integrate --state-out with its own seed), not a shard's record: merge each kind on its own",

@@ -147,33 +147,44 @@ impl RowResult {
     /// # Errors
     /// [`RenderError::Work`] for a row whose shape is not this render's (a damaged record).
     fn copy_into(self, row: RowOut) -> Result<u64, RenderError> {
-        fn copy(dst: &mut [DVec3], src: &[Float], y: u32) -> Result<(), RenderError> {
+        let y = row.y;
+        let bad = |reason: String| {
+            RenderError::Work(WorkError::Decode {
+                step: 0,
+                index: y as usize,
+                reason,
+            })
+        };
+        let copy = |dst: &mut [DVec3], src: &[Float]| {
             if src.len() != 3 * dst.len() {
-                return Err(RenderError::Work(WorkError::Decode {
-                    step: 0,
-                    index: y as usize,
-                    reason: format!("{} numbers for a row of {} pixels", src.len(), dst.len()),
-                }));
+                return Err(bad(format!(
+                    "{} numbers for a row of {} pixels",
+                    src.len(),
+                    dst.len()
+                )));
             }
             for (d, s) in dst.iter_mut().zip(src.chunks_exact(3)) {
                 *d = DVec3::new(s[0].0, s[1].0, s[2].0);
             }
             Ok(())
-        }
-        let y = row.y;
-        copy(row.image, &self.image, y)?;
+        };
+        copy(row.image, &self.image)?;
         for (dst, src) in [(row.std_error, self.std_error), (row.spp_map, self.spp_map)] {
             match (dst, src) {
-                (Some(d), Some(s)) => copy(d, &s, y)?,
+                (Some(d), Some(s)) => copy(d, &s)?,
                 (None, None) => {}
-                _ => copy(&mut [], &[Float(0.0)], y)?,
+                _ => return Err(bad("its outputs are not this render's".to_owned())),
             }
         }
         if row.terms.len() != self.terms.len() {
-            copy(&mut [], &[Float(0.0)], y)?;
+            return Err(bad(format!(
+                "{} terms for a render of {}",
+                self.terms.len(),
+                row.terms.len()
+            )));
         }
         for (d, s) in row.terms.into_iter().zip(&self.terms) {
-            copy(d, s, y)?;
+            copy(d, s)?;
         }
         Ok(self.rays)
     }

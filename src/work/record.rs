@@ -2,7 +2,6 @@
 
 use super::WorkError;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use serde_json::value::RawValue;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -107,7 +106,14 @@ impl Record {
     /// # Errors
     /// [`WorkError::Input`] and [`WorkError::Format`].
     pub fn read(path: &Path) -> Result<Self, WorkError> {
-        let text = crate::io::read_input_text(path, MAX_RECORD_BYTES)?;
+        Self::parse(&crate::io::read_input_text(path, MAX_RECORD_BYTES)?, path)
+    }
+
+    /// [`read`](Self::read) of a file's text already read (`path` names it in errors).
+    ///
+    /// # Errors
+    /// [`WorkError::Format`].
+    pub fn parse(text: &str, path: &Path) -> Result<Self, WorkError> {
         let format = |reason: String| WorkError::Format {
             path: path.to_owned(),
             reason,
@@ -117,13 +123,13 @@ impl Record {
         struct Tag {
             format: Option<String>,
         }
-        let tag: Tag = serde_json::from_str(&text).map_err(|e| format(e.to_string()))?;
+        let tag: Tag = serde_json::from_str(text).map_err(|e| format(e.to_string()))?;
         match tag.format.as_deref() {
             Some(RECORD_FORMAT) => {}
             Some(other) => return Err(format(format!("its format is {other:?}"))),
             None => return Err(format("it has no format tag".to_owned())),
         }
-        let record: Record = serde_json::from_str(&text).map_err(|e| format(e.to_string()))?;
+        let record: Record = serde_json::from_str(text).map_err(|e| format(e.to_string()))?;
         for (s, step) in record.steps.iter().enumerate() {
             if let Some((&last, _)) = step.blocks.last_key_value()
                 && last >= step.count
@@ -137,16 +143,15 @@ impl Record {
         Ok(record)
     }
 
-    /// Whether `path` holds a work record (by its format tag), not another kind of file.
+    /// Whether `text` is a work record's (by its format tag), not another kind of file's.
     pub fn is_record(text: &str) -> bool {
-        serde_json::from_str::<Value>(text)
-            .ok()
-            .and_then(|v| {
-                v.get("format")
-                    .and_then(Value::as_str)
-                    .map(|f| f == RECORD_FORMAT)
-            })
-            .unwrap_or(false)
+        /// The format tag alone: the rest is skipped, not built into values.
+        #[derive(Deserialize)]
+        struct Tag<'a> {
+            #[serde(borrow)]
+            format: Option<std::borrow::Cow<'a, str>>,
+        }
+        serde_json::from_str::<Tag>(text).is_ok_and(|t| t.format.as_deref() == Some(RECORD_FORMAT))
     }
 
     /// Writes the record atomically.

@@ -63,7 +63,7 @@ impl Checkpoint {
             let ours = name.starts_with("local") || name.starts_with("rank-");
             let looks = text.trim_start().starts_with("{\"format\":\"mcint-work");
             if ours || looks || Record::is_record(&text) {
-                let record = Record::read(&path)?;
+                let record = Record::parse(&text, &path)?;
                 out.push((path, record));
             }
         }
